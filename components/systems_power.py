@@ -168,6 +168,13 @@ class PumpingPower(om.ExplicitComponent):
             partials["P_pumping", "P_amb"] = np.sum(d["P_amb"], axis=1)
 
 
+def _softplus(x, width):
+    """``width ln(1 + exp(x/width))`` and its derivative (complex-safe, no overflow)."""
+    from .thermo import softplus
+
+    return softplus(x, width)
+
+
 def smooth_max2(a, b, width):
     """``0.5 (a + b + sqrt((a - b)^2 + w^2))`` and its derivatives with respect to a and b."""
     d = a - b
@@ -220,11 +227,13 @@ class CoolingAirFan(om.ExplicitComponent):
 
     def _eval(self, inputs):
         Pa = inputs["P_amb"]
-        C = inputs["dP_P_in"][:, 0]
+        # C >= 0 physically; a solver iterate may not be: floor it smoothly (1e6 Pa**2 wide,
+        # i.e. a 10 Pa drop at 100 kPa)
+        C, dC = _softplus(inputs["dP_P_in"][:, 0], 1.0e6)
         root = np.sqrt(Pa * Pa + 4.0 * C)
         need = 0.5 * (Pa + root)
         val, da, db = smooth_max2(inputs["P_port"][:, 0], need, self._WIDTH)
-        return val, da, db, 0.5 * (1.0 + Pa / root), 1.0 / root
+        return val, da, db, 0.5 * (1.0 + Pa / root), dC / root
 
     def compute(self, inputs, outputs):
         P = inputs["P_port"].copy()

@@ -193,15 +193,15 @@ def settle(ode, x, frozen, t_phase=0.0, dt0=1.0, growth=2.0, dt_max=1.0e5, tol=1
                            f"(scaled rate error {np.max(np.abs(f[keep]) / scale[keep]):.3g})")
 
 
-def initial_states(case, thermal, engine_builder, static, x_start, node_times, march=False,
-                   verbose=False):
+def initial_states(case, thermal, engine_builder, static, x_start, node_times, fuel_guess,
+                   march=False, verbose=False):
     """States at the mission start (settled) and guesses at every node.
 
     The first phase's initial state is the steady state of the mission's first instant
     (:func:`settle`). With ``march=True`` the guesses come from a stiff BDF simulation of the
     whole mission from there (exact but slow: minutes); otherwise every phase is seeded with
-    the settled state (the fuel states following a burn guess) and the phases' Newton
-    solves, started on the settled manifold, converge from it.
+    the steady state at its own start (settled from the previous one; the fuel mass follows
+    a burn guess) and the phases' Newton solves converge from there.
 
     Parameters
     ----------
@@ -209,6 +209,8 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, m
         ``{state: value}`` start of the settle (rough guesses; fuel states exact).
     node_times : dict
         ``{segment name: array of times since the segment start}`` to sample.
+    fuel_guess : callable
+        ``m_fuel(t)`` guess at mission time t (held fixed in each phase's settle).
 
     Returns
     -------
@@ -226,12 +228,15 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, m
     scale = np.concatenate([np.full(s, info[n]["defect_ref"] / info[n].get("tau_s", 1.0)
                                     if n in info else 1.0) for n, s in zip(names, sizes)])
     out = {}
+    i_fuel = offs[names.index("m_fuel")]
     for k, seg in enumerate(case.segments):
         t0 = time.perf_counter()
         times = np.asarray(node_times[seg.name], dtype=float)
-        if k == 0 or march:
-            ode = SegmentODE(case, thermal, engine_builder, seg, states, static)
-        if k == 0:
+        ode = SegmentODE(case, thermal, engine_builder, seg, states, static)
+        if k == 0 or not march:
+            if k > 0:
+                x = x.copy()
+                x[i_fuel] = fuel_guess(seg.t_start)
             x = settle(ode, x, frozen, scale=scale)
         if march:
             vals = _integrate(ode, (0.0, seg.duration), x, times).y.T
@@ -241,7 +246,7 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, m
         out[seg.name] = {n: vals[:, offs[j]:offs[j + 1]].reshape((len(times),) +
                                                                  tuple(states[n]["shape"]))
                          for j, n in enumerate(names)}
-        if verbose and (k == 0 or march):
+        if verbose:
             print(f"  {seg.name}: initial states in {time.perf_counter() - t0:.1f} s "
                   f"({ode.evaluations} model evaluations)", flush=True)
     return out

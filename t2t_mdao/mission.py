@@ -262,7 +262,8 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
         for name, info in (thermal.states() if thermal else {}).items():
             phase.add_state(name, rate_source=info["rate_source"], targets=info["targets"],
                             units=info["units"] or "unitless", shape=tuple(info["shape"]),
-                            fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"])
+                            fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"],
+                            lower=info.get("lower"), upper=info.get("upper"))
         newton = om.NewtonSolver(solve_subsystems=True, maxiter=sol["newton_maxiter"],
                                  atol=sol["newton_atol"], rtol=sol["newton_rtol"],
                                  stall_limit=5, iprint=-1, err_on_non_converge=True)

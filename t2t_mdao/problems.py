@@ -114,9 +114,9 @@ def _initialize_thermal(prob, case, thermal, verbose):
     for seg in case.segments:
         ptau = getattr(traj.phases, seg.name).options["transcription"].grid_data.node_ptau
         node_times[seg.name] = np.unique(0.5 * (ptau + 1.0) * seg.duration)
-    sol = initial_states(case, thermal, prob.engine_builder, static, x0, node_times,
-                         verbose=verbose)
     m0 = v["m_fuel_initial_kg"]
+    sol = initial_states(case, thermal, prob.engine_builder, static, x0, node_times,
+                         fuel_guess=lambda t: m0 - GUESS_BURN_RATE * t, verbose=verbose)
     for seg in case.segments:
         phase = getattr(traj.phases, seg.name)
         times = seg.t_start + node_times[seg.name]

@@ -76,6 +76,13 @@ THERMAL_SCHEMA = {
 }
 
 
+#: Bounds of the thermal states, enforced on the Newton iterates of the phases: inside the
+#: validity range of the property fits (PAO and JP-8 220-420 K) with a margin.
+STATE_BOUNDS = {"T_lca": (225.0, 415.0), "T_ftms_pao": (225.0, 415.0),
+                "T_eftms_pao": (225.0, 415.0), "T_tank": (225.0, 415.0),
+                "T_cockpit": (200.0, 420.0), "T_aca": (200.0, 420.0), "N_ipp": (1.0e3, 9.0e4)}
+
+
 class QuasiSteadyExchanger(om.Group):
     """An exchanger model whose states are held at their steady state at every node.
 
@@ -97,10 +104,11 @@ class QuasiSteadyExchanger(om.Group):
 
         fl = [get_fluid(f) for f in self.options["fluids"]]
         self.add_subsystem("model", self.options["model"], promotes=["*"])
+        # bounds 2 K inside the property fits: the line search enforces them up to round-off
         self.add_subsystem("steady", ZeroRates(num_nodes=self.options["num_nodes"],
                                                states=self.options["states"],
-                                               lower=float(max(f.T_min for f in fl)),
-                                               upper=float(min(f.T_max for f in fl))),
+                                               lower=float(max(f.T_min for f in fl)) + 2.0,
+                                               upper=float(min(f.T_max for f in fl)) - 2.0),
                            promotes=["*"])
 
 
@@ -149,11 +157,15 @@ class ThermalSystem:
 
     # ---- models --------------------------------------------------------------------------
     def _model(self, hx_id, nn):
+        # the property fits extrapolate smoothly: inside the phases' Newton solves an iterate
+        # may step a few kelvin beyond their range; the converged mission is checked against
+        # the ranges afterwards (check_temperatures)
         fl = self.fluids[hx_id]
         if self.models[hx_id] == "original_lumped":
-            return LumpedHX(num_nodes=nn, fluids=fl, state_tags=False)
+            return LumpedHX(num_nodes=nn, fluids=fl, state_tags=False, check_range=False)
         return TransientOSFHX(num_nodes=nn, n_axial=self.config["n_axial"], fluids=fl,
-                              correlation=self.config["correlation"], state_tags=False)
+                              correlation=self.config["correlation"], state_tags=False,
+                              check_range=False)
 
     @property
     def quasi_steady(self):
@@ -178,7 +190,9 @@ class ThermalSystem:
         out = {}
         for name, info in {**aptms_state_info(self.params.aptms),
                            **ftms_state_info(self.params.ftms)}.items():
-            out[name] = dict(info, targets=list(info["targets"]))
+            out[name] = dict(info, targets=list(info["targets"]),
+                             lower=STATE_BOUNDS.get(name, (None, None))[0],
+                             upper=STATE_BOUNDS.get(name, (None, None))[1])
         if self.quasi_steady:
             return out
         for i in HX_IDS:
@@ -218,6 +232,18 @@ class ThermalSystem:
         for i in HX_IDS:
             names += [f"hx{i}.Q", f"hx{i}.T_out", f"hx{i}.dP", f"hx{i}.Sgen", f"hx{i}.Xdot_des"]
         return names
+
+    def check_temperatures(self, prob, case):
+        """Raise AnalysisError if a converged exchanger temperature lies outside its fluid's
+        property range (they are not checked during the solves)."""
+        from t2t_mdao.components.fluids import get_fluid
+
+        for seg in case.segments:
+            for i in HX_IDS:
+                T = prob.get_val(f"traj.{seg.name}.timeseries.hx{i}_T_out", units="K")
+                for x, name in enumerate(self.fluids[i]):
+                    get_fluid(name).check_range(
+                        T[:, x], what=f"HX {i} {('cold', 'hot')[x]} outlet temperature in {seg.name}")
 
     def path_limits(self):
         """Limits usable as path constraints: ``{ODE output: (lower, upper, units)}``."""

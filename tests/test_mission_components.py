@@ -92,3 +92,20 @@ def test_cooling_air_fan():
     assert abs(prob["P_hx"][0, 0] - 6.0e4) < 1.0  # the ram pressure suffices
     P = prob["P_hx"][1, 0]  # the fan raises the inlet until the air leaves at ambient
     assert abs(P - C[1] / P - 2.4e4) < 1.0
+
+
+def test_bleed_conditioning():
+    from t2t_mdao.components.bleed import BleedConditioning
+    from t2t_mdao.components.fluids import FLUIDS
+
+    # HPC exit at 30 bar / 780 K (low altitude) and 8 bar / 520 K: regulated to the limits
+    prob = _run(BleedConditioning(num_nodes=2, T_max=450.0, P_max=3.5e5),
+                T_hpc_exit=[780.0, 520.0], P_hpc_exit=[3.0e6, 8.0e5], W_bleed=[1.5, 1.2],
+                T_amb=[288.0, 220.0])
+    assert np.all(prob["T_bleed"] <= 450.0) and np.all(prob["T_bleed"] > 440.0)
+    assert np.all(prob["P_bleed"] <= 3.5e5) and np.all(prob["P_bleed"] > 3.3e5)
+    # the precooler heat is the enthalpy drop; throttling and cooling to ambient generate entropy
+    air = FLUIDS["air"]
+    dh = air.enthalpy(np.array([780.0, 520.0]))[0] - air.enthalpy(prob["T_bleed"])[0]
+    assert_near_equal(prob["Q_precooler"], np.array([1.5, 1.2]) * dh, 1e-12)
+    assert np.all(prob["Sgen_bleed"] > 0.0)
