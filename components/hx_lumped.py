@@ -7,28 +7,35 @@ outlet temperatures as first-order states:
 
     Q_x = h_x A_x (T_x,o - T_w)                                   (heat into the wall)
     m_metal c_metal dT_w/dt = Q_1 + Q_2
-    c_x (m_hx) dT_x,o/dt = -Q_x + mdot_x c_p,x (T_x,in - T_x,o)
+    c_x (m_hx) dT_x,o/dt = -Q_x + mdot_x (h_x(T_x,in) - h_x(T_x,o))
 
 The capacitance ``c_x (m_hx)`` is read literally as ``c_p,x m_hx`` (fluid specific heat
 times exchanger mass; option ``fluid_capacitance='hx_mass'``, default) or, as an option,
 ``c_p,x m_fluid,x`` (the fluid hold-up, ``'holdup'``). Properties are evaluated at each
-side's inlet temperature (the model's constant ``c_p``). With ``dynamic`` False for a side
-its outlet is quasi-steady: ``T_o = (C T_in + hA T_w)/(C + hA)``.
+side's inlet temperature (the model's constant ``c_p``), except the enthalpy flux of the
+outlet-state balance, ``mdot (h(T_in) - h(T_o))`` (the original's ``mdot c_p (T_in - T_o)``
+with the fluid's real ``h(T)``: otherwise a loop of enthalpy-based components around the
+exchanger would not close its first law, by ~0.5 % of the duty for PAO). With ``dynamic``
+False for a side its outlet is quasi-steady in the constant-``c_p`` form:
+``T_o = (C T_in + hA T_w)/(C + hA)``.
 
 Pressure drop (the original had none; the interface needs one): ``dP = 2 f L G**2/(rho D_h)``
 with the smooth-duct Fanning factor ``f = ((16/Re)**4 + (0.046 Re**-0.2)**4)**(1/4)``
 (laminar and McAdams turbulent, joined smoothly).
 
-Closed-form steady state (:func:`lumped_hx_steady_state`): with ``a_x = C_x hA_x/(C_x + hA_x)``,
-``T_w = (a_1 T_1,in + a_2 T_2,in)/(a_1 + a_2)``, ``T_x,o = (C_x T_x,in + hA_x T_w)/(C_x + hA_x)``
-and ``Q = a_1 a_2/(a_1 + a_2) (T_2,in - T_1,in)``.
+Steady state (:func:`lumped_hx_steady_state`): in the constant-``c_p`` form, with
+``a_x = C_x hA_x/(C_x + hA_x)``, ``T_w = (a_1 T_1,in + a_2 T_2,in)/(a_1 + a_2)``,
+``T_x,o = (C_x T_x,in + hA_x T_w)/(C_x + hA_x)``; with outlet states (enthalpy fluxes) a few
+Newton steps from there.
 
 Entropy generation (spec 8), from the balances of each fluid (a well-mixed volume at
-``T_o`` with the model's constant ``c_p``) and of the wall with its films:
+``T_o``) and of the wall with its films:
 
-* fluid: ``C_cap/T_o dT_o/dt - mdot c_p ln(T_in/T_o) + Q/T_o`` + friction
-  ``= mdot c_p [x - ln(1 + x)]``, ``x = (T_in - T_o)/T_o``, plus ``mdot R ln(P_in/P_out)``
-  (gas) or ``mdot dP/(rho T_o)`` (liquid);
+* fluid with an outlet state: ``C_cap/T_o dT_o/dt + mdot (s(T_o) - s(T_in)) + Q/T_o``
+  ``= mdot Phi(T_in, T_o)`` (:func:`~hx_thermo.mixing_entropy`, real ``h`` and ``s``);
+  quasi-steady side (constant ``c_p``): ``mdot c_p [x - ln(1 + x)]``,
+  ``x = (T_in - T_o)/T_o``; plus friction ``mdot R ln(P_in/P_out)`` (gas) or
+  ``mdot dP/(rho T_o)`` (liquid);
 * wall: ``m c/T_w dT_w/dt - sum Q_x/T_o,x = sum h_x A_x (T_o,x - T_w)**2/(T_o,x T_w)``;
 
 all non-negative for any state. The interface matches
@@ -41,7 +48,8 @@ import openmdao.api as om
 from .constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from .heat_transfer_correlations import dittus_boelter_nusselt, side_properties
 from .hx_sparse import PartialValues, SparsePartials
-from .hx_thermo import resolve_fluid, x_minus_log1p
+from .hx_thermo import (cp_polynomial, enthalpy_change, mixing_entropy, resolve_fluid,
+                        x_minus_log1p)
 from .hx_transient import NODE_INPUTS, STATIC_INPUTS, T_GUESS
 
 #: Dittus-Boelter Prandtl exponents: cold side heated (0.4), hot side cooled (0.3).
@@ -95,6 +103,7 @@ class LumpedHX(om.ExplicitComponent):
     Outputs
     -------
     T_out : (num_nodes, 2), K;  Q : (num_nodes,), W (hot -> cold);  dP : (num_nodes, 2), Pa
+    dP_P_in : (num_nodes, 2), Pa**2 (``dP P_in``, for a fan upstream: CoolingAirFan)
     Sgen, Xdot_des : (num_nodes,), W/K, W;  Sgen_nodes, Xdot_des_nodes : (num_nodes, 1)
     Sgen_parts : (num_nodes, 3), W/K (cold fluid, hot fluid, wall);  Sgen_dP : (num_nodes, 2)
     dT_wall_dt, dT_cold_dt, dT_hot_dt : (num_nodes, 1), K/s (state rates)
@@ -151,6 +160,7 @@ class LumpedHX(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         self._fl = [resolve_fluid(f) for f in self.options["fluids"]]
+        self._poly = [cp_polynomial(f) for f in self._fl]
         self._dyn = _resolve(self.options["dynamic"])
         self._gas = np.array([f.is_gas for f in self._fl])
         self._R = np.array([1.0 / (300.0 * f.rho(300.0, P_STD)[2]) if f.is_gas else 0.0
@@ -176,18 +186,23 @@ class LumpedHX(om.ExplicitComponent):
             shape, units, val, desc = {**STATIC_INPUTS, **_LUMPED_STATIC}[name]
             add(name, np.array(val, dtype=float).reshape(shape), units=units, desc=desc,
                 tags=["dymos.static_target"])
-        outs = [("T_out", (nn, 2), "K", T_GUESS, "outlet temperature of each side"),
-                ("Q", (nn,), "W", 0.0, "duty hot -> cold"),
-                ("dP", (nn, 2), "Pa", 0.0, "pressure drop of each side"),
-                ("Sgen", (nn,), "W/K", 0.0, "entropy generation rate"),
-                ("Sgen_nodes", (nn, 1), "W/K", 0.0, "entropy generation rate (one node)"),
-                ("Sgen_parts", (nn, 3), "W/K", 0.0,
+        # (name, shape, units, start value, reference scale, description); the scales of
+        # the transient model's outputs, so that Newton's residual norms are comparable
+        outs = [("T_out", (nn, 2), "K", T_GUESS, 100.0, "outlet temperature of each side"),
+                ("Q", (nn,), "W", 0.0, 1e4, "duty hot -> cold"),
+                ("dP", (nn, 2), "Pa", 0.0, 1e4, "pressure drop of each side"),
+                ("dP_P_in", (nn, 2), "Pa**2", 0.0, 1e9,
+                 "pressure drop times inlet pressure of each side (see TransientOSFHX)"),
+                ("Sgen", (nn,), "W/K", 0.0, 1.0, "entropy generation rate"),
+                ("Sgen_nodes", (nn, 1), "W/K", 0.0, 1.0, "entropy generation rate (one node)"),
+                ("Sgen_parts", (nn, 3), "W/K", 0.0, 1.0,
                  "entropy generation of the cold fluid, hot fluid and wall"),
-                ("Sgen_dP", (nn, 2), "W/K", 0.0, "pressure-drop part of each fluid's generation"),
-                ("Xdot_des", (nn,), "W", 0.0, "exergy destruction rate T0 Sgen"),
-                ("Xdot_des_nodes", (nn, 1), "W", 0.0, "exergy destruction rate (one node)")]
-        for name, shape, units, val, desc in outs:
-            self.add_output(name, val=val * np.ones(shape), units=units, desc=desc)
+                ("Sgen_dP", (nn, 2), "W/K", 0.0, 1.0,
+                 "pressure-drop part of each fluid's generation"),
+                ("Xdot_des", (nn,), "W", 0.0, 1e3, "exergy destruction rate T0 Sgen"),
+                ("Xdot_des_nodes", (nn, 1), "W", 0.0, 1e3, "exergy destruction rate (one node)")]
+        for name, shape, units, val, ref, desc in outs:
+            self.add_output(name, val=val * np.ones(shape), units=units, ref=ref, desc=desc)
         self.add_output("dT_wall_dt", val=np.zeros((nn, 1)), units="K/s",
                         desc="rate of the wall temperature",
                         tags=self._tags("T_wall"))
@@ -208,7 +223,7 @@ class LumpedHX(om.ExplicitComponent):
     def _index(self, out, part, x, key):
         """(input name, rows, cols) of the contribution of side x's ``key`` to ``out``."""
         t = np.arange(self.options["num_nodes"])
-        if out in ("T_out", "dP", "Sgen_dP"):
+        if out in ("T_out", "dP", "dP_P_in", "Sgen_dP"):
             rows = t * 2 + x
         elif out == "Sgen_parts":
             rows = t * 3 + (2 if part == "w" else x)
@@ -262,7 +277,12 @@ class LumpedHX(om.ExplicitComponent):
         dTo = To - Tw
         Q = hA * dTo
         cap = cp * M
-        rate = (C * (Tin - To) - Q) / cap
+        # the fluid's energy balance carries the enthalpy flux mdot (h(T_in) - h(T_o)), exact
+        # for a c_p that varies with T, so that the loops it sits in close their first law
+        ent = [enthalpy_change(b, Tin[:, x], To[:, x]) for x, b in enumerate(self._poly)]
+        dh_io = np.stack([e[0] for e in ent], axis=-1)
+        cp_o = -np.stack([e[2] for e in ent], axis=-1)  # c_p(T_o)
+        rate = (mdot * dh_io - Q) / cap
         # smooth-duct Fanning factor and pressure drop
         fl_, ft_ = 16.0 / Re, 0.046 * Re**-0.2
         f = (fl_**_F_BLEND + ft_**_F_BLEND) ** (1.0 / _F_BLEND)
@@ -273,9 +293,18 @@ class LumpedHX(om.ExplicitComponent):
         if np.any(np.real(dP) >= np.real(Pin)):
             raise om.AnalysisError(f"{self.msginfo}: pressure drop exceeds the inlet pressure")
         # entropy
+        # flow + storage + heat terms of a well-mixed volume at T_o, consistent with each
+        # side's energy balance: mdot Phi(T_in, T_o) (real h and s) for an outlet state,
+        # mdot c_p [x - ln(1 + x)] (constant c_p) for the quasi-steady closed form; both >= 0
         xr = (Tin - To) / To
         ph0, dph0 = x_minus_log1p(xr)
-        s_th = mdot * cp * ph0
+        mix = [mixing_entropy(b, Tin[:, x], To[:, x]) for x, b in enumerate(self._poly)]
+        phi = np.where(dyn, np.stack([m_[0] for m_ in mix], axis=-1), cp * ph0)
+        dphi_in = np.where(dyn, np.stack([m_[1] for m_ in mix], axis=-1),
+                           dcp * ph0 + cp * dph0 / To)
+        dphi_o = np.where(dyn, np.stack([m_[2] for m_ in mix], axis=-1),
+                          -cp * dph0 * Tin / To**2)
+        s_th = mdot * phi
         lnr = -np.log1p(-dP / Pin)
         fr_liq = dP / (rho * To)
         s_fr = mdot * np.where(self._gas, self._R * lnr, fr_liq)
@@ -321,8 +350,9 @@ class LumpedHX(om.ExplicitComponent):
             D["Q"].append(dQ)
             capx = cap[:, x]
             dC_x = {kk: v[:, x] for kk, v in d_C.items()}
-            drate = combine(((Tin[:, x] - Tox) / capx, dC_x), (C[:, x] / capx, {"T_in": 1.0}),
-                            (-C[:, x] / capx, dTo_x), (-1.0 / capx, dQ),
+            drate = combine((dh_io[:, x] / capx, {"mdot": 1.0}),
+                            (mdot[:, x] * cp[:, x] / capx, {"T_in": 1.0}),
+                            (-mdot[:, x] * cp_o[:, x] / capx, dTo_x), (-1.0 / capx, dQ),
                             (-rate[:, x] / cp[:, x], {"T_in": dcp[:, x]}),
                             (-rate[:, x] / M[x], {"M": 1.0}))
             D["rate"].append(drate)
@@ -330,10 +360,9 @@ class LumpedHX(om.ExplicitComponent):
                    if kk != "P_in" or self._gas[x]}  # liquid density ignores pressure
             D["dP"].append(ddP)
             mx = mdot[:, x]
-            dxr = combine((1.0 / Tox, {"T_in": 1.0}), (-Tin[:, x] / Tox**2, dTo_x))
-            D["s_th"].append(combine((cp[:, x] * ph0[:, x], {"mdot": 1.0}),
-                                     (mx * dcp[:, x] * ph0[:, x], {"T_in": 1.0}),
-                                     (mx * cp[:, x] * dph0[:, x], dxr)))
+            D["s_th"].append(combine((phi[:, x], {"mdot": 1.0}),
+                                     (mx * dphi_in[:, x], {"T_in": 1.0}),
+                                     (mx * dphi_o[:, x], dTo_x)))
             if self._gas[x]:
                 Rx, Px, dPx = self._R[x], Pin[:, x], dP[:, x]
                 D["s_fr"].append(combine((Rx * lnr[:, x], {"mdot": 1.0}),
@@ -360,6 +389,7 @@ class LumpedHX(om.ExplicitComponent):
             fluid = set(D["s_th"][x]) | set(D["s_fr"][x])
             total = fluid | set(D["s_w"][x])
             terms += [("T_out", "", x, set(D["To"][x])), ("dP", "", x, set(D["dP"][x])),
+                      ("dP_P_in", "", x, set(D["dP"][x]) | {"P_in"}),
                       ("Sgen", "", x, total), ("Sgen_nodes", "", x, total),
                       ("Xdot_des", "", x, total | ({"T0"} if x == 0 else set())),
                       ("Xdot_des_nodes", "", x, total | ({"T0"} if x == 0 else set())),
@@ -377,6 +407,7 @@ class LumpedHX(om.ExplicitComponent):
         outputs["T_out"] = q["To"]
         outputs["Q"] = q["Q"][:, 1]
         outputs["dP"] = q["dP"]
+        outputs["dP_P_in"] = q["dP"] * inputs["P_in"]
         fluid = q["s_th"] + q["s_fr"]
         outputs["Sgen_parts"] = np.stack([fluid[:, 0], fluid[:, 1],
                                           q["s_w"][:, 0] + q["s_w"][:, 1]], axis=-1)
@@ -402,6 +433,9 @@ class LumpedHX(om.ExplicitComponent):
                 wrt = self._index(out, part, x, key)[0]
                 if out in ("T_out", "dP", "Q", "Sgen_dP"):
                     v = D[{"T_out": "To", "dP": "dP", "Q": "Q", "Sgen_dP": "s_fr"}[out]][x][key]
+                elif out == "dP_P_in":
+                    v = (D["dP"][x].get(key, 0.0) * inputs["P_in"][:, x]
+                         + (q["dP"][:, x] if key == "P_in" else 0.0))
                 elif out == "Sgen_parts":
                     srcs = ("s_w",) if part == "w" else ("s_th", "s_fr")
                     v = sum(D[s][x].get(key, 0.0) for s in srcs)
@@ -454,15 +488,52 @@ def lumped_hx_steady_state(geometry, T_in, mdot, P_in=None, fluids=("air", "pao"
     a = C * hA / (C + hA)
     T_w = (a[:, 0] * T_in[:, 0] + a[:, 1] * T_in[:, 1]) / (a[:, 0] + a[:, 1])
     T_o = (C * T_in + hA * T_w[:, None]) / (C + hA)
+    dyn = _resolve(dynamic)
+    if any(dyn):
+        T_w, T_o = _refine_steady_state(fl, dyn, T_in, mdot, hA, C, T_w, T_o)
     out = {"T_wall": T_w[:, None]}
     for x in range(2):
-        if _resolve(dynamic)[x]:
+        if dyn[x]:
             out[f"T_{SIDES[x]}"] = T_o[:, x:x + 1]
-    res = {"T_out": T_o, "Q": a[:, 0] * a[:, 1] / (a[:, 0] + a[:, 1]) * (T_in[:, 1] - T_in[:, 0]),
-           "T_wall": T_w, "hA": hA, "C": C}
+    res = {"T_out": T_o, "Q": hA[:, 0] * (T_w - T_o[:, 0]), "T_wall": T_w, "hA": hA, "C": C}
     if single:
         out = {k_: v[0] for k_, v in out.items()}
         res = {k_: v[0] for k_, v in res.items()}
     if return_outputs:
         out["outputs"] = res
     return out
+
+
+def _refine_steady_state(fluids, dynamic, T_in, mdot, hA, C, T_w, T_o, tol=1e-12, maxiter=30):
+    """Steady state with the dynamic sides' enthalpy balances (Newton from the c_p closed form).
+
+    Unknowns per row ``(T_w, T_o,cold, T_o,hot)``; equations: the wall balance
+    ``sum hA_x (T_o,x - T_w) = 0``, and per side ``mdot (h(T_in) - h(T_o)) = hA (T_o - T_w)``
+    (dynamic) or the quasi-steady closed form ``(C + hA) T_o = C T_in + hA T_w``.
+    """
+    poly = [cp_polynomial(f) for f in fluids]
+    z = np.concatenate([T_w[:, None], T_o], axis=1)
+    m = z.shape[0]
+    for _ in range(maxiter):
+        Tw, To = z[:, 0], z[:, 1:]
+        R = np.zeros((m, 3))
+        J = np.zeros((m, 3, 3))
+        R[:, 0] = np.sum(hA * (To - Tw[:, None]), axis=1)
+        J[:, 0, 0] = -np.sum(hA, axis=1)
+        J[:, 0, 1:] = hA
+        for x in range(2):
+            if dynamic[x]:
+                dh, _, d_dTo = enthalpy_change(poly[x], T_in[:, x], To[:, x])
+                R[:, 1 + x] = mdot[:, x] * dh - hA[:, x] * (To[:, x] - Tw)
+                J[:, 1 + x, 0] = hA[:, x]
+                J[:, 1 + x, 1 + x] = mdot[:, x] * d_dTo - hA[:, x]
+            else:
+                R[:, 1 + x] = (C[:, x] + hA[:, x]) * To[:, x] - C[:, x] * T_in[:, x] - hA[:, x] * Tw
+                J[:, 1 + x, 0] = -hA[:, x]
+                J[:, 1 + x, 1 + x] = C[:, x] + hA[:, x]
+        step = np.linalg.solve(J, -R[..., None])[..., 0]
+        z = z + step
+        if np.max(np.abs(step)) < tol * np.max(np.abs(z)):
+            break
+    return z[:, 0], z[:, 1:]
+

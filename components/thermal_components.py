@@ -24,6 +24,9 @@ from .constants import COLD, HOT
 from .fluids import get_fluid
 from .thermo import get_medium
 
+#: Lower bound of the flows handed to an exchanger, kg/s (solver iterates only).
+MDOT_MIN = 1.0e-4
+
 
 def _nodes(comp):
     nn = comp.options["num_nodes"]
@@ -66,7 +69,9 @@ class HxPort(om.ExplicitComponent):
                            desc=f"{side}-side inlet pressure")
         self.add_input("T_out", val=guess, units="K", desc="outlet temperatures [cold, hot]")
         self.add_output("T_in", val=guess, units="K", desc="inlet temperatures [cold, hot]")
-        self.add_output("mdot", val=np.ones((nn, 2)), units="kg/s", desc="flows [cold, hot]")
+        # the lower bound keeps a solver iterate from handing the exchanger a reversed flow
+        self.add_output("mdot", val=np.ones((nn, 2)), units="kg/s", lower=MDOT_MIN,
+                        desc="flows [cold, hot]")
         self.add_output("P_in", val=1e5 * np.ones((nn, 2)), units="Pa",
                         desc="inlet pressures [cold, hot]")
         for side, idx, T0 in (("cold", COLD, tc), ("hot", HOT, th)):

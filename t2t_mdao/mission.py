@@ -218,8 +218,10 @@ class T2TMissionODE(om.Group):
                 newton = om.NewtonSolver(solve_subsystems=True, max_sub_solves=100, maxiter=30,
                                          atol=1e-7, rtol=1e-10, iprint=-1,
                                          err_on_non_converge=True)
-                newton.linesearch = om.ArmijoGoldsteinLS(maxiter=10, iprint=-1,
-                                                         retry_on_analysis_error=True)
+                # full (bounded) steps: with the engine's own solver re-converged inside
+                # every iteration, a backtracking line search would judge the step on the
+                # engine's unconverged residuals and halve every step
+                newton.linesearch = om.BoundsEnforceLS(bound_enforcement="vector")
                 self.nonlinear_solver = newton
                 self.linear_solver = om.DirectSolver()
         self.add_subsystem("fuel", FuelConsumption(num_nodes=nn), promotes_inputs=["*"])
@@ -250,7 +252,9 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
                              solve_segments="forward")
         phase = dm.Phase(ode_class=T2TMissionODE, transcription=tx,
                          ode_init_kwargs={"segment": seg, "case": case,
-                                          "engine_builder": engine_builder, "thermal": thermal})
+                                          "engine_builder": engine_builder, "thermal": thermal,
+                                          "cycle_solver": sol["ode_solver"] if thermal
+                                          else "none"})
         phase.set_time_options(fix_initial=True, fix_duration=True, initial_val=seg.t_start,
                                duration_val=seg.duration, units="s",
                                time_phase_targets=["profile.t_phase"],
@@ -264,7 +268,8 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
                             units=info["units"] or "unitless", shape=tuple(info["shape"]),
                             fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"],
                             lower=info.get("lower"), upper=info.get("upper"))
-        newton = om.NewtonSolver(solve_subsystems=True, maxiter=sol["newton_maxiter"],
+        newton = om.NewtonSolver(solve_subsystems=True, max_sub_solves=sol["newton_maxiter"],
+                                 maxiter=sol["newton_maxiter"],
                                  atol=sol["newton_atol"], rtol=sol["newton_rtol"],
                                  stall_limit=5, iprint=-1, err_on_non_converge=True)
         if thermal is None:

@@ -70,6 +70,10 @@ MISSION_SCHEMA = {
         "newton_maxiter": Field(int, 50, lo=1, hi=1000, doc="Newton iterations per phase"),
         "newton_atol": Field(float, 1e-8, lo=0.0, hi=1.0, lo_open=True, doc="Newton atol"),
         "newton_rtol": Field(float, 1e-10, lo=0.0, hi=1.0, lo_open=True, doc="Newton rtol"),
+        "ode_solver": Field(str, "newton", choices=("newton", "none"),
+                            doc="thermal cases: a Newton solve of each ODE's own loops (bleed, "
+                                "offtake, fuel temperature, quasi-steady exchangers) inside "
+                                "every phase iteration ('none': the phase's Newton alone)"),
     },
 }
 

@@ -17,7 +17,8 @@ import openmdao.api as om  # noqa: E402
 
 from .errors import UserInputError  # noqa: E402
 
-#: Mission plots: file stem -> (title, y label, [(timeseries name, units, label, scale)]).
+#: Mission plots: file stem -> (title, y label, [(timeseries name, units, label, scale[,
+#: column of a 2-D series])]).
 MISSION_PLOTS = {
     "altitude": ("Altitude", "altitude, ft", [("h", "ft", "altitude", 1.0)]),
     "mach": ("Mach number", "Mach", [("mach", None, "Mach", 1.0)]),
@@ -28,6 +29,23 @@ MISSION_PLOTS = {
         ("fuel_flow_engines", "kg/s", "engines", 1.0), ("fuel_flow_ipp", "kg/s", "IPP", 1.0)]),
     "fuel_used": ("Fuel used", "fuel, kg", [
         ("fuel_used_engine", "kg", "engines", 1.0), ("fuel_used_ipp", "kg", "IPP", 1.0)]),
+    # thermal runs (skipped when the series are not recorded)
+    "ipp_speed": ("IPP shaft speed", "speed, rpm", [
+        ("N_ipp", "rpm", "N", 1.0), ("N_ipp_set", "rpm", "set point", 1.0)]),
+    "ipp_tit": ("IPP turbine inlet temperature", "TIT, K", [("ipp_TIT", "K", "TIT", 1.0)]),
+    "aptms_temperatures": ("APTMS temperatures and set points", "temperature, K", [
+        ("T_lca", "K", "LCA reservoir", 1.0), ("T_lca_supply", "K", "LCA supply", 1.0),
+        ("T_lca_set", "K", "LCA set point", 1.0), ("T_aca", "K", "ACA", 1.0),
+        ("T_aca_set", "K", "ACA set point", 1.0), ("T_cockpit", "K", "cockpit exit", 1.0),
+        ("T_cockpit_set", "K", "cockpit set point", 1.0)]),
+    "fuel_temperature": ("Fuel temperatures", "temperature, K", [
+        ("T_tank", "K", "tank", 1.0), ("T_fuel_feed", "K", "engine feed", 1.0)]),
+    "hx_duty": ("Heat-exchanger duties", "duty, kW", [
+        (f"hx{i}_Q", "kW", f"HX {i}", 1.0) for i in "123456"]),
+    "hx_outlet_cold": ("Heat-exchanger cold-side outlet temperatures", "temperature, K", [
+        (f"hx{i}_T_out", "K", f"HX {i}", 1.0, 0) for i in "123456"]),
+    "hx_outlet_hot": ("Heat-exchanger hot-side outlet temperatures", "temperature, K", [
+        (f"hx{i}_T_out", "K", f"HX {i}", 1.0, 1) for i in "123456"]),
 }
 
 
@@ -75,12 +93,12 @@ def plot_mission(case, out_dir, plots=None):
     for stem, (title, ylabel, series) in (plots or MISSION_PLOTS).items():
         fig, ax = plt.subplots(figsize=(9, 3.6))
         drawn = False
-        for name, units, label, scale in series:
+        for name, units, label, scale, *col in series:
             ts = timeseries(case, name, units, phases)
             if ts is None:
                 continue
             t, y = ts
-            ax.plot(t, y[:, 0] * scale, label=label, lw=1.4)
+            ax.plot(t, y[:, col[0] if col else 0] * scale, label=label, lw=1.4)
             drawn = True
         if not drawn:
             plt.close(fig)

@@ -10,6 +10,7 @@ from .mission_case import MissionCase, load_mission_case
 from .output import ScratchFile, atomic_write_json, prepare_out_dir
 from .problems import build_mission_problem, initialize_mission
 from .reports import load_final_case, plot_mission, write_report_html
+from .thermal import HX_IDS
 
 
 def _phase_values(prob, case, name, units=None):
@@ -34,6 +35,29 @@ def hx_summary(prob, case):
     return out
 
 
+def thermal_summary(prob, case):
+    """Limit temperatures, IPP speed and entropy generation of a thermal run (else empty)."""
+    thermal = getattr(prob, "thermal", None)
+    if thermal is None:
+        return {}
+
+    def peak(name, units):
+        return float(np.max(_phase_values(prob, case, name, units)))
+
+    sgen = np.concatenate([_phase_values(prob, case, f"hx{i}_Sgen", "W/K")
+                           for i in HX_IDS])
+    return {
+        "max_K": {"fuel_tank": peak("T_tank", "K"), "fuel_feed": peak("T_fuel_feed", "K"),
+                  "LCA": peak("T_lca", "K"), "ACA": peak("T_aca", "K"),
+                  "cockpit_exit": peak("T_cockpit", "K"), "IPP_TIT": peak("ipp_TIT", "K")},
+        "limits_K": {"fuel": thermal.params.ftms.fuel.T_limit,
+                     "IPP_TIT": thermal.params.aptms.ipp.TIT_max},
+        "ipp_max_speed_rpm": peak("N_ipp", "rpm"),
+        "ipp_speed_limit_rpm": thermal.params.aptms.ipp.N_max,
+        "min_entropy_generation_W_per_K": float(np.min(sgen)),
+    }
+
+
 def mission_summary(prob, case, wall_s):
     """The ``summary.json`` of a mission run (INTERFACES.md), from a run problem."""
     final = case.segments[-1].name
@@ -50,6 +74,7 @@ def mission_summary(prob, case, wall_s):
         "fuel_remaining_kg": float(prob.get_val(f"traj.{final}.timeseries.m_fuel", units="kg")[-1, 0]),
         "hx_mass_total_kg": float(prob.get_val("pre_mission.m_hx_total", units="kg")[0]),
         "hx": hx_summary(prob, case),
+        **thermal_summary(prob, case),
         "nodes": int(sum(prob.get_val(f"traj.{s.name}.timeseries.time").size for s in case.segments)),
         "wall_s": wall_s,
     }

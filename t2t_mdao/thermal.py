@@ -89,26 +89,23 @@ class QuasiSteadyExchanger(om.Group):
     The model's states become implicit outputs (``ZeroRates``: residual = rate), converged
     with the rest of the phase by its Newton solve; the model's outputs are unchanged, its
     storage terms vanish. Options: ``model`` (an exchanger instance), ``states`` (its state
-    listing), ``num_nodes``, ``fluids`` (for the state bounds).
+    listing), ``num_nodes``.
     """
 
     def initialize(self):
         self.options.declare("model", desc="the exchanger model instance")
         self.options.declare("states", types=dict, desc="the model's state listing")
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
-        self.options.declare("fluids", types=tuple, desc="(cold, hot) fluid names")
 
     def setup(self):
-        from t2t_mdao.components.fluids import get_fluid
         from t2t_mdao.components.hx_transient import ZeroRates
 
-        fl = [get_fluid(f) for f in self.options["fluids"]]
         self.add_subsystem("model", self.options["model"], promotes=["*"])
-        # bounds 2 K inside the property fits: the line search enforces them up to round-off
+        # loose bounds (ZeroRates' defaults) only keep iterates physical: bounds at the property
+        # fits' range make the line search truncate Newton steps that cross it on the way to
+        # the solution (the fits extrapolate smoothly; check_temperatures checks the result)
         self.add_subsystem("steady", ZeroRates(num_nodes=self.options["num_nodes"],
-                                               states=self.options["states"],
-                                               lower=float(max(f.T_min for f in fl)) + 2.0,
-                                               upper=float(min(f.T_max for f in fl)) - 2.0),
+                                               states=self.options["states"]),
                            promotes=["*"])
 
 
@@ -176,8 +173,7 @@ class ThermalSystem:
         model = self._model(hx_id, nn)
         if not self.quasi_steady:
             return model
-        return QuasiSteadyExchanger(model=model, states=model.state_info(), num_nodes=nn,
-                                    fluids=self.fluids[hx_id])
+        return QuasiSteadyExchanger(model=model, states=model.state_info(), num_nodes=nn)
 
     def _probe(self, hx_id):
         """An exchanger model instance (not set up) to query its states and static inputs."""

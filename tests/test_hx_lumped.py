@@ -75,21 +75,39 @@ def _closed_form(dp):
 
 @pytest.mark.parametrize("hx_id", list(POINTS))
 def test_steady_state_equals_its_closed_form(hx_id):
-    # (1) the closed-form function equals the spec's equations written out here (1e-12:
-    # the same arithmetic in another order); (2) the component's rates vanish there (below
-    # 1e-9 of the rate scale C dT / (c_p m_hx)); (3) integrating the component's ODE (BDF,
-    # rtol 1e-10) from 10 K away over 40 of its slowest time constants converges to it
-    # within 1e-6 K; (4) the quasi-steady
-    # variant has the same steady state; (5) the model's constant-c_p energy balance closes.
+    # (1) the quasi-steady variant (constant c_p, the closed form of T2T-SPEC 7.7) equals
+    # the spec's equations written out here (1e-12: the same arithmetic in another order),
+    # and the component reproduces it; (2) with outlet states the fluid balances carry the
+    # real enthalpy flux: the steady state solves them (rates below 1e-9 of the rate scale
+    # C dT / (c_p m_hx)), lies within 1 % of the temperature change of the constant-c_p
+    # one (c_p varies linearly over the stream's range), and the first law closes on both
+    # fluids (Q = mdot dh, 1e-10); (3) integrating the component's ODE (BDF, rtol 1e-10)
+    # from 10 K away over 40 of its slowest time constants converges to it within 1e-6 K.
     dp = POINTS[hx_id]
     T_w, T_o, C = _closed_form(dp)
+    qs = lumped_hx_steady_state(GEOM, dp.T_in, dp.mdot, dp.P, fluids=dp.fluids,
+                                dynamic=(False, False), return_outputs=True)
+    assert_near_equal(qs["T_wall"], [T_w], 1e-12)
+    assert_near_equal(qs["outputs"]["T_out"], T_o, 1e-12)
+    assert_near_equal(qs["outputs"]["Q"], C[0] * (T_o[0] - dp.T_in[0]), 1e-11)
+    assert_near_equal(C[1] * (dp.T_in[1] - T_o[1]), qs["outputs"]["Q"], 1e-11)
+    scale = np.max(C * abs(dp.T_in[1] - dp.T_in[0])) / (1000.0 * GEOM["m_hx"][0])
+    prob2, _ = _problem(1, dp.fluids, (False, False), "hx_mass")
+    prob2.set_val("T_in", dp.T_in.reshape(1, 2))
+    prob2.set_val("mdot", dp.mdot.reshape(1, 2))
+    prob2.set_val("T_wall", qs["T_wall"].reshape(1, 1))
+    prob2.run_model()
+    assert_near_equal(prob2["T_out"][0], T_o, 1e-12)
+    assert abs(prob2["dT_wall_dt"][0, 0]) < 1e-9 * scale
+
     ss = lumped_hx_steady_state(GEOM, dp.T_in, dp.mdot, dp.P, fluids=dp.fluids,
                                 return_outputs=True)
-    assert_near_equal(ss["T_wall"], [T_w], 1e-12)
-    assert_near_equal(ss["outputs"]["T_out"], T_o, 1e-12)
-    Q = C[0] * (T_o[0] - dp.T_in[0])
-    assert_near_equal(ss["outputs"]["Q"], Q, 1e-12)
-    assert_near_equal(C[1] * (dp.T_in[1] - T_o[1]), Q, 1e-11)
+    assert np.all(np.abs(ss["outputs"]["T_out"] - T_o) < 0.01 * np.abs(dp.T_in - T_o))
+    fl = [get_fluid(f) for f in dp.fluids]
+    dh = [fl[x].enthalpy(dp.T_in[x])[0] - fl[x].enthalpy(ss["outputs"]["T_out"][x])[0]
+          for x in range(2)]
+    assert_near_equal(-dp.mdot[0] * dh[0], ss["outputs"]["Q"], 1e-10)
+    assert_near_equal(dp.mdot[1] * dh[1], ss["outputs"]["Q"], 1e-10)
 
     prob, comp = _problem(1, dp.fluids, (True, True), "hx_mass")
     prob.set_val("T_in", dp.T_in.reshape(1, 2))
@@ -104,30 +122,20 @@ def test_steady_state_equals_its_closed_form(hx_id):
         return np.array([prob.get_val(f"d{s}_dt")[0, 0] for s in names])
 
     y_ss = np.array([ss[s][0] for s in names])
-    scale = np.max(C * abs(dp.T_in[1] - dp.T_in[0])) / (1000.0 * GEOM["m_hx"][0])
     assert np.max(np.abs(rate(0.0, y_ss))) < 1e-9 * scale
-    assert_near_equal(prob["Q"], [Q], 1e-10)
+    assert_near_equal(prob["Q"], [ss["outputs"]["Q"]], 1e-10)
     cps = np.array([get_fluid(f).cp(T)[0] for f, T in zip(dp.fluids, dp.T_in)])
     t_end = 40.0 * np.max(cps * GEOM["m_hx"][0] / C)  # 40 of the slowest fluid lag
     sol = solve_ivp(rate, (0.0, t_end), y_ss + np.array([10.0, -10.0, 10.0]), method="BDF",
                     rtol=1e-10, atol=1e-10)
     assert np.max(np.abs(sol.y[:, -1] - y_ss)) < 1e-6
-    qs = lumped_hx_steady_state(GEOM, dp.T_in, dp.mdot, dp.P, fluids=dp.fluids,
-                                dynamic=(False, False), return_outputs=True)
-    prob2, _ = _problem(1, dp.fluids, (False, False), "hx_mass")
-    prob2.set_val("T_in", dp.T_in.reshape(1, 2))
-    prob2.set_val("mdot", dp.mdot.reshape(1, 2))
-    prob2.set_val("T_wall", qs["T_wall"].reshape(1, 1))
-    prob2.run_model()
-    assert_near_equal(prob2["T_out"][0], T_o, 1e-12)
-    assert abs(prob2["dT_wall_dt"][0, 0]) < 1e-9 * scale
 
 
 @pytest.mark.parametrize("fluids,dynamic,capacitance", CASES)
 def test_entropy_generation_non_negative_and_equal_to_the_balances(fluids, dynamic, capacitance):
     # 300 random states far from equilibrium: every part >= 0 (sign-definite form), and
-    # equal to the explicit balances with the model's constant c_p (storage C_cap/T dT/dt,
-    # flow mdot c_p ln(T_in/T_o), heat Q/T, friction) to 1e-8 relative.
+    # equal to the explicit balances (storage C_cap/T dT/dt, flow mdot (s_o - s_in) with the
+    # fluid's s(T) -- constant c_p for a quasi-steady side --, heat Q/T, friction) to 1e-8.
     nn = 300
     prob, comp = _problem(nn, fluids, dynamic, capacitance)
     _random(prob, np.random.default_rng(5), nn, dynamic)
@@ -142,7 +150,12 @@ def test_entropy_generation_non_negative_and_equal_to_the_balances(fluids, dynam
     Q_hot = prob["Q"]
     Q_sum = prob["dT_wall_dt"][:, 0] * GEOM["m_metal"][0] * MATERIALS["aluminium"]["cp"]
     Q = np.stack([Q_sum - Q_hot, Q_hot], axis=-1)
-    s_fluid = -mdot * cp * np.log(T_in / T_o) + Q / T_o
+    # flow term mdot (s(T_o) - s(T_in)) with the fluid's real s(T); a quasi-steady side's
+    # closed form (constant c_p) stores nothing, a dynamic side stores c_p(T_in) M dT_o/dt
+    s_fluid = Q / T_o + np.stack([mdot[:, x] * (fl[x].entropy(T_o[:, x])[0]
+                                                - fl[x].entropy(T_in[:, x])[0])
+                                  if dynamic[x] else -mdot[:, x] * cp[:, x]
+                                  * np.log(T_in[:, x] / T_o[:, x]) for x in range(2)], axis=-1)
     for x in range(2):
         if dynamic[x]:
             M = GEOM["m_hx"][0] if capacitance == "hx_mass" else GEOM["m_fluid"][x]
