@@ -2,11 +2,13 @@
 
     python benchmarks/mission.py [CASE.toml ...]
 
-For each case (default: cases/mission.toml): problem setup, the first mission run (cold
-start of every Newton solve), a second run from the converged state (what an optimizer's
-line search sees), one total derivative of the final fuel with respect to the 18 HX design
-variables (s_cold, s_hot, L of six exchangers), the node and state counts. Ratios are
-against the first run of the same case in the same process.
+For each case (default: cases/mission.toml, cases/baseline.toml, cases/integrated.toml):
+problem setup (for thermal cases including the steady states that seed every phase), the
+first mission run (cold start of every Newton solve), a second run from the converged state
+(what an optimizer's line search sees), one total derivative of the final fuel (and, for
+thermal cases, of the maximum fuel temperature) with respect to the 18 HX design variables
+(s_cold, s_hot, L of six exchangers), the node and state counts. Ratios are against the
+first run of the same case in the same process.
 """
 
 import sys
@@ -37,6 +39,8 @@ def bench(path):
     t_run2 = time.perf_counter() - t0
     final = case.segments[-1].name
     of = [f"traj.{final}.timeseries.fuel_used_engine"]
+    if prob.thermal is not None:
+        of.append("limits.T_fuel_feed.max")
     wrt = [f"pre_mission.design.hx{i}_{v}" for i in range(1, 7) for v in ("s", "L")]
     t0 = time.perf_counter()
     J = prob.compute_totals(of=of, wrt=wrt, return_format="array")
@@ -49,10 +53,11 @@ def bench(path):
     print(f"  setup                        {t_setup:8.2f} s")
     print(f"  first mission run            {t_run1:8.2f} s   (1.00)")
     print(f"  second run (warm)            {t_run2:8.2f} s   ({t_run2 / t_run1:.2f})")
-    print(f"  d(final fuel)/d(18 HX vars)  {t_tot:8.2f} s   ({t_tot / t_run1:.2f}), "
+    print(f"  d({len(of)} outputs)/d(18 HX vars) {t_tot:7.2f} s   ({t_tot / t_run1:.2f}), "
           f"{J.size} entries")
 
 
 if __name__ == "__main__":
-    for p in sys.argv[1:] or [cases_dir() / "mission.toml"]:
+    for p in sys.argv[1:] or [cases_dir() / f"{c}.toml" for c in ("mission", "baseline",
+                                                                  "integrated")]:
         bench(Path(p))

@@ -12,6 +12,9 @@ load of the FTMS.
 import numpy as np
 import openmdao.api as om
 
+#: The duty-cycle electrical loads (REPS and HPEAS tables).
+DUTY_LOADS = ("P_elec", "P_actuator")
+
 
 class ElectricalPowerBalance(om.ExplicitComponent):
     """Shaft power drawn from the engines and the IPP to supply the electrical demand.
@@ -47,9 +50,9 @@ class ElectricalPowerBalance(om.ExplicitComponent):
         self.options.declare("efficiency", default=0.9, types=float, desc="generator efficiency")
         self.options.declare("ipp_share", default=0.0, types=float,
                              desc="share of the electrical demand supplied by the IPP")
-        self.options.declare("loads", default=("P_elec", "P_actuator"), types=tuple,
+        self.options.declare("loads", default=DUTY_LOADS, types=tuple,
                              desc="names of the electrical-load inputs")
-        self.options.declare("ipp_loads", default=("P_elec", "P_actuator"), types=tuple,
+        self.options.declare("ipp_loads", default=DUTY_LOADS, types=tuple,
                              desc="loads of which the IPP generator supplies ipp_share")
 
     def _coefficients(self, load):

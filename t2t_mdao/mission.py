@@ -14,7 +14,7 @@ import dymos as dm
 from dymos.models.atmosphere import USatm1976Comp
 
 from t2t_mdao.components.air_vehicle import AirVehicle
-from t2t_mdao.components.electrical import ElectricalPowerBalance
+from t2t_mdao.components.electrical import DUTY_LOADS, ElectricalPowerBalance
 from t2t_mdao.components.fuel_system import FuelConsumption
 from t2t_mdao.components.segment_profile import SegmentProfile
 from t2t_mdao.components.constants import P_STD, T_STD
@@ -200,11 +200,10 @@ class T2TMissionODE(om.Group):
                                             "S_ref"] + (["drag_systems"] if thermal else []),
                            promotes_outputs=["*"])
         n_eng = d["engine"]["n_engines"]
-        loads = ("P_elec", "P_actuator") + (thermal.electrical_loads if thermal else ())
-        ipp_share = thermal.ipp_share if thermal else 0.0
+        loads = DUTY_LOADS + (thermal.electrical_loads if thermal else ())
         self.add_subsystem("reps", ElectricalPowerBalance(
             num_nodes=nn, n_engines=n_eng, efficiency=d["electrical"]["generator_efficiency"],
-            ipp_share=ipp_share, loads=loads), promotes=["*"])
+            ipp_share=thermal.ipp_share if thermal else 0.0, loads=loads), promotes=["*"])
         self.add_subsystem("thrust_split", ThrustSplit(num_nodes=nn, n_engines=n_eng),
                            promotes=["*"])
         engine, outputs = self.options["engine_builder"](nn, case)
@@ -266,8 +265,7 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
         for name, info in (thermal.states() if thermal else {}).items():
             phase.add_state(name, rate_source=info["rate_source"], targets=info["targets"],
                             units=info["units"] or "unitless", shape=tuple(info["shape"]),
-                            fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"],
-                            lower=info.get("lower"), upper=info.get("upper"))
+                            fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"])
         newton = om.NewtonSolver(solve_subsystems=True, max_sub_solves=sol["newton_maxiter"],
                                  maxiter=sol["newton_maxiter"],
                                  atol=sol["newton_atol"], rtol=sol["newton_rtol"],

@@ -53,10 +53,30 @@ def build_mission_problem(case, engine_builder=None, name=None):
     prob.model.connect("pre_mission.m_hx_total", "traj.parameters:m_hx")
     for pname, (_, src, _, _) in (thermal.static_parameters() if thermal else {}).items():
         prob.model.connect(src, f"traj.parameters:{pname}")
+    if thermal is not None:
+        _add_mission_limits(prob, case, traj)
     prob.case = case
     prob.thermal = thermal
     prob.engine_builder = engine_builder or turbofan_builder
     return prob
+
+
+#: Smooth mission maxima of a thermal run (``limits.<name>.max``): timeseries, units and KS
+#: sharpness (1/units; the overestimate is below ln(nodes)/rho, ~0.3 K, ~1 K, ~100 rpm).
+MISSION_LIMITS = {"T_fuel_feed": ("K", 20.0), "T_tank": ("K", 20.0), "T_lca": ("K", 20.0),
+                  "ipp_TIT": ("K", 5.0), "N_ipp": ("rpm", 0.05)}
+
+
+def _add_mission_limits(prob, case, traj):
+    from t2t_mdao.components.mission_limits import MissionMaximum
+
+    limits = prob.model.add_subsystem("limits", om.Group())
+    sizes = [traj._phases[s.name].options["transcription"].grid_data.num_nodes
+             for s in case.segments]
+    for name, (units, rho) in MISSION_LIMITS.items():
+        limits.add_subsystem(name, MissionMaximum(sizes=sizes, units=units, rho=rho, desc=name))
+        for k, seg in enumerate(case.segments):
+            prob.model.connect(f"traj.{seg.name}.timeseries.{name}", f"limits.{name}.x_{k}")
 
 
 #: Fuel burn rate of the initial guess, kg/s (the mission's average).
@@ -91,10 +111,8 @@ def initialize_mission(prob, case=None, verbose=False):
         _initialize_thermal(prob, case, thermal, verbose)
 
 
-def _initialize_thermal(prob, case, thermal, verbose):
-    """Seed every state at every node from a stiff simulation of the mission (initial.py)."""
-    from .initial import initial_states
-
+def _thermal_start(prob, case, thermal):
+    """Static ODE inputs, start guesses of the states and collocation node times."""
     prob.final_setup()
     prob.model.pre_mission.run_solve_nonlinear()
     v = case.data["vehicle"]
@@ -114,6 +132,34 @@ def _initialize_thermal(prob, case, thermal, verbose):
     for seg in case.segments:
         ptau = getattr(traj.phases, seg.name).options["transcription"].grid_data.node_ptau
         node_times[seg.name] = np.unique(0.5 * (ptau + 1.0) * seg.duration)
+    return static, x0, node_times
+
+
+def simulate_bdf(prob, case=None):
+    """Independent re-integration of a thermal mission with SciPy's stiff BDF method.
+
+    From the same settled initial state, with exact Jacobians (:mod:`t2t_mdao.initial`).
+    Returns ``{segment name: (times since the segment start, {state: values})}`` at the
+    collocation nodes of each phase. Minutes for the 12 segments.
+    """
+    from .initial import initial_states
+
+    case = case or prob.case
+    thermal = prob.thermal
+    static, x0, node_times = _thermal_start(prob, case, thermal)
+    m0 = case.data["vehicle"]["m_fuel_initial_kg"]
+    sol = initial_states(case, thermal, prob.engine_builder, static, x0, node_times,
+                         fuel_guess=lambda t: m0 - GUESS_BURN_RATE * t, march=True)
+    return {seg.name: (node_times[seg.name], sol[seg.name]) for seg in case.segments}
+
+
+def _initialize_thermal(prob, case, thermal, verbose):
+    """Seed every state at every node from the model's own settled steady states (initial.py)."""
+    from .initial import initial_states
+
+    static, x0, node_times = _thermal_start(prob, case, thermal)
+    traj = prob.model.traj
+    v = case.data["vehicle"]
     m0 = v["m_fuel_initial_kg"]
     sol = initial_states(case, thermal, prob.engine_builder, static, x0, node_times,
                          fuel_guess=lambda t: m0 - GUESS_BURN_RATE * t, verbose=verbose)

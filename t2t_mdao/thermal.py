@@ -76,13 +76,6 @@ THERMAL_SCHEMA = {
 }
 
 
-#: Bounds of the thermal states, enforced on the Newton iterates of the phases: inside the
-#: validity range of the property fits (PAO and JP-8 220-420 K) with a margin.
-STATE_BOUNDS = {"T_lca": (225.0, 415.0), "T_ftms_pao": (225.0, 415.0),
-                "T_eftms_pao": (225.0, 415.0), "T_tank": (225.0, 415.0),
-                "T_cockpit": (200.0, 420.0), "T_aca": (200.0, 420.0), "N_ipp": (1.0e3, 9.0e4)}
-
-
 class QuasiSteadyExchanger(om.Group):
     """An exchanger model whose states are held at their steady state at every node.
 
@@ -186,9 +179,7 @@ class ThermalSystem:
         out = {}
         for name, info in {**aptms_state_info(self.params.aptms),
                            **ftms_state_info(self.params.ftms)}.items():
-            out[name] = dict(info, targets=list(info["targets"]),
-                             lower=STATE_BOUNDS.get(name, (None, None))[0],
-                             upper=STATE_BOUNDS.get(name, (None, None))[1])
+            out[name] = dict(info, targets=list(info["targets"]))
         if self.quasi_steady:
             return out
         for i in HX_IDS:

@@ -109,3 +109,22 @@ def test_bleed_conditioning():
     dh = air.enthalpy(np.array([780.0, 520.0]))[0] - air.enthalpy(prob["T_bleed"])[0]
     assert_near_equal(prob["Q_precooler"], np.array([1.5, 1.2]) * dh, 1e-12)
     assert np.all(prob["Sgen_bleed"] > 0.0)
+
+
+def test_mission_maximum():
+    from t2t_mdao.components.mission_limits import MissionMaximum
+
+    rng = np.random.default_rng(3)
+    x = [300.0 + 20.0 * rng.random((n, 1)) for n in (7, 4, 9)]
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("ks", MissionMaximum(sizes=[7, 4, 9], units="K", rho=20.0),
+                             promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    for k, v in enumerate(x):
+        prob.set_val(f"x_{k}", v)
+    prob.run_model()
+    top = max(float(v.max()) for v in x)
+    # KS bound: max <= KS <= max + ln(N)/rho
+    assert top <= prob["max"] <= top + np.log(20) / 20.0
+    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-12,
+                          rtol=1e-10)

@@ -6,7 +6,10 @@ cruise; 1,000 s) flown with each exchanger model keeps the default run in minute
 
 Tolerances: the loop energy balances at every collocation node to 1e-6 relative (the
 issue's figure; the components close them to round-off, ~1e-12); entropy generation of
-every exchanger positive at every node (second law, no tolerance).
+every exchanger positive at every node (second law, no tolerance). Collocation against an
+independent BDF integration and against a grid of twice the segments: 0.1 % in fuel and
+0.5 K in the limit temperatures (the issue's figures); total derivatives against central
+finite differences to 1e-5 relative with the Newton tolerances tightened.
 """
 
 import json
@@ -17,7 +20,7 @@ import pytest
 from t2t_mdao.casefile import read_toml
 from t2t_mdao.data import cases_dir
 from t2t_mdao.mission_case import load_mission_case
-from t2t_mdao.problems import build_mission_problem, initialize_mission
+from t2t_mdao.problems import build_mission_problem, initialize_mission, simulate_bdf
 from t2t_mdao.run import run_case
 from t2t_mdao.thermal import HX_IDS
 from test_aptms import _balances as aptms_balances
@@ -122,3 +125,72 @@ def test_run_writes_thermal_summary_and_plots(tmp_path):
     for png in ("ipp_speed", "ipp_tit", "aptms_temperatures", "fuel_temperature", "hx_duty",
                 "hx_outlet_cold", "hx_outlet_hot", "fuel_used", "fuel_flow"):
         assert (out / f"{png}.png").stat().st_size > 1000, png
+
+
+#: States whose collocation and BDF values must agree to 0.5 K.
+LIMIT_STATES = ("T_lca", "T_aca", "T_cockpit", "T_tank", "T_ftms_pao", "T_eftms_pao")
+
+
+def _final_fuel(prob, case):
+    ts = f"traj.{case.segments[-1].name}.timeseries"
+    return (prob.get_val(f"{ts}.fuel_used_engine", units="kg")[-1, 0]
+            + prob.get_val(f"{ts}.fuel_used_ipp", units="kg")[-1, 0])
+
+
+@pytest.mark.slow
+def test_collocation_matches_bdf_simulation(short_mission):
+    prob, case = short_mission
+    ref = simulate_bdf(prob, case)
+    for seg in case.segments:
+        t, states = ref[seg.name]
+        ts = f"traj.{seg.name}.timeseries"
+        t_col = prob.get_val(f"{ts}.time", units="s").ravel() - seg.t_start
+        for name in LIMIT_STATES:
+            col = np.interp(t, t_col, prob.get_val(f"{ts}.{name}", units="K").ravel())
+            assert np.max(np.abs(col - states[name].ravel())) < 0.5, (seg.name, name)
+    t, states = ref[case.segments[-1].name]
+    bdf = states["fuel_used_engine"][-1, 0] + states["fuel_used_ipp"][-1, 0]
+    assert abs(_final_fuel(prob, case) - bdf) < 1e-3 * bdf
+
+
+@pytest.mark.slow
+def test_grid_convergence(short_mission, tmp_path):
+    prob, case = short_mission
+    fine, fcase = _solve(short_case_data(tmp_path, hx={"model": case.data["hx"]["model"]},
+                                         mission={"segment_length_s": 50.0, "min_segments": 8}))
+    assert abs(_final_fuel(fine, fcase) - _final_fuel(prob, case)) < 1e-3 * _final_fuel(prob, case)
+    for seg in case.segments:
+        for name in LIMIT_STATES:
+            a = prob.get_val(f"traj.{seg.name}.timeseries.{name}", units="K")[-1, 0]
+            b = fine.get_val(f"traj.{seg.name}.timeseries.{name}", units="K")[-1, 0]
+            assert abs(a - b) < 0.5, (seg.name, name, a, b)
+
+
+@pytest.mark.slow
+def test_total_derivatives_wrt_the_18_hx_variables(tmp_path):
+    data = short_case_data(tmp_path, solver={"newton_atol": 1e-9, "newton_rtol": 1e-12})
+    prob, case = _solve(data)
+    final = f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine"
+    of = [final, "limits.T_fuel_feed.max"]
+    wrt = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]
+    assert sum(prob.get_val(w).size for w in wrt) == 18
+    data = prob.check_totals(of=of, wrt=wrt, method="fd", form="central", step=1e-6,
+                             step_calc="rel_avg", out_stream=None)
+    for key, d in data.items():
+        fd = d["J_fd"][0] if isinstance(d["J_fd"], list) else d["J_fd"]
+        a, f = np.atleast_2d(d.get("J_fwd", d.get("J_rev")))[-1], np.atleast_2d(fd)[-1]
+        assert np.max(np.abs(a - f)) < 1e-5 * np.max(np.abs(f)), key
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["baseline", "integrated"])
+def test_full_mission_cases(name, tmp_path):
+    """Both 12-segment cases from their case files; the baseline is the calibration case
+    (11,036 kg +/- 5 %: the original model's fuel with its original exchangers)."""
+    summary = run_case(cases_dir() / f"{name}.toml", out=tmp_path)
+    if name == "baseline":
+        assert abs(summary["fuel_total_kg"] - 11036.0) < 0.05 * 11036.0
+    assert summary["max_K"]["fuel_tank"] < 332.0
+    assert summary["max_K"]["IPP_TIT"] < summary["limits_K"]["IPP_TIT"]
+    assert summary["ipp_max_speed_rpm"] < summary["ipp_speed_limit_rpm"]
+    assert summary["min_entropy_generation_W_per_K"] > 0.0
