@@ -21,6 +21,7 @@ warnings.filterwarnings("ignore")
 from t2t_mdao.data import cases_dir  # noqa: E402
 from t2t_mdao.mission_case import load_mission_case  # noqa: E402
 from t2t_mdao.problems import build_mission_problem, initialize_mission  # noqa: E402
+from t2t_mdao.run import mission_summary  # noqa: E402
 
 
 def bench(path):
@@ -55,6 +56,12 @@ def bench(path):
     print(f"  second run (warm)            {t_run2:8.2f} s   ({t_run2 / t_run1:.2f})")
     print(f"  d({len(of)} outputs)/d(18 HX vars) {t_tot:7.2f} s   ({t_tot / t_run1:.2f}), "
           f"{J.size} entries")
+    s = mission_summary(prob, case, t_setup + t_run1)
+    print(f"  fuel {s['fuel_total_kg']:.1f} kg (engines {s['fuel_engine_kg']:.1f}, "
+          f"IPP {s['fuel_ipp_kg']:.1f}); max thrust shortfall {s['thrust_shortfall_max_N']:.0f} N")
+    if "max_K" in s:
+        print("  max " + ", ".join(f"{k} {v:.1f} K" for k, v in s["max_K"].items())
+              + f"; IPP speed {s['ipp_max_speed_rpm']:.0f} rpm")
 
 
 if __name__ == "__main__":

@@ -156,8 +156,10 @@ def test_collocation_matches_bdf_simulation(short_mission):
 @pytest.mark.slow
 def test_grid_convergence(short_mission, tmp_path):
     prob, case = short_mission
+    m = case.data["mission"]
     fine, fcase = _solve(short_case_data(tmp_path, hx={"model": case.data["hx"]["model"]},
-                                         mission={"segment_length_s": 50.0, "min_segments": 8}))
+                                         mission={"segment_length_s": 0.5 * m["segment_length_s"],
+                                                  "min_segments": 2 * m["min_segments"]}))
     assert abs(_final_fuel(fine, fcase) - _final_fuel(prob, case)) < 1e-3 * _final_fuel(prob, case)
     for seg in case.segments:
         for name in LIMIT_STATES:
@@ -174,7 +176,9 @@ def test_total_derivatives_wrt_the_18_hx_variables(tmp_path):
     of = [final, "limits.T_fuel_feed.max"]
     wrt = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]
     assert sum(prob.get_val(w).size for w in wrt) == 18
-    data = prob.check_totals(of=of, wrt=wrt, method="fd", form="central", step=1e-6,
+    # a 1e-3 relative central step: the FTMS exchangers move the fuel by ~1e-10 of itself
+    # per 1e-6 step, below the solver noise; the truncation error of 1e-3 is ~1e-7
+    data = prob.check_totals(of=of, wrt=wrt, method="fd", form="central", step=1e-3,
                              step_calc="rel_avg", out_stream=None)
     for key, d in data.items():
         fd = d["J_fd"][0] if isinstance(d["J_fd"], list) else d["J_fd"]
