@@ -7,18 +7,20 @@ equilibrium, and the Newton solves of the phases need guesses on the slow manifo
 every node*: a guess off it has rates of error/tau, which the collocation interpolation
 amplifies by h/(8 tau).
 
-The guesses come from the model itself, integrated in time with SciPy's stiff BDF method
-(L-stable: it damps the fast modes the collocation cannot) and exact Jacobians from
-OpenMDAO's total derivatives:
+The guesses come from the model itself, with exact Jacobians from OpenMDAO's total
+derivatives:
 
-1. **settle**: the ODE at the mission's first instant, flight condition and loads held,
-   integrated for ``settle_s`` (the fuel mass and tank temperature frozen) until every
-   state sits at its equilibrium -- the fixed initial state of the first phase;
-2. **march**: the mission flown segment after segment from there, the states sampled at
-   every collocation node -- the guess of every phase.
+1. **settle** (default, seconds per phase): the ODE at each phase's first instant, flight
+   condition and loads held, driven to its steady state by pseudo-transient continuation
+   (the fuel mass and tank temperature frozen) -- the fixed initial state of the first phase
+   and the guess at every node of every phase;
+2. **march** (``march=True``, minutes; :func:`t2t_mdao.problems.simulate_bdf`): the mission
+   flown segment after segment from there with SciPy's stiff BDF method (L-stable: it damps
+   the fast modes the collocation cannot), the states sampled at every collocation node --
+   an independent check of the collocation.
 
-The collocation then starts on the trajectory it is about to converge to, so its Newton
-solves take few iterations and never leave the fits' validity ranges.
+Started on the slow manifold, the phases' Newton solves take few iterations and stay inside
+the fits' validity ranges.
 """
 
 import time

@@ -148,8 +148,8 @@ class ThermalSystem:
     # ---- models --------------------------------------------------------------------------
     def _model(self, hx_id, nn):
         # the property fits extrapolate smoothly: inside the phases' Newton solves an iterate
-        # may step a few kelvin beyond their range; the converged mission is checked against
-        # the ranges afterwards (check_temperatures)
+        # may step a few kelvin beyond their range; check_temperatures checks a converged
+        # mission against the ranges
         fl = self.fluids[hx_id]
         if self.models[hx_id] == "original_lumped":
             return LumpedHX(num_nodes=nn, fluids=fl, state_tags=False, check_range=False)
