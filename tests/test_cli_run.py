@@ -51,6 +51,10 @@ GOOD = '[case]\nname = "t"\n'
     (GOOD, None, {3: "2,400,290000,105000,36000,12000,56000,4000"}, ["segment 2 time_s = 400",
                                                                    "allowed time_s = 483"]),
     (GOOD + '[hx]\nsizes = "data/missing.json"\n', None, None, ["hx.sizes = 'data/missing.json'"]),
+    (GOOD + '[thermal]\nenabled = true\nipp_electrical_share = 1.6\n', None, None,
+     ["thermal.ipp_electrical_share = 1.6", "allowed 0 <= ipp_electrical_share <= 1"]),
+    (GOOD + '[thermal]\nenabled = true\nmodels = { "9" = "original_lumped" }\n', None, None,
+     ["thermal.models.9 names no HX", "allowed ids: 1, 2, 3, 4, 5, 6"]),
 ])
 def test_bad_mission_case(tmp_path, capsys, text, profile, duty, fragments):
     case = _case(tmp_path, text, profile, duty)
