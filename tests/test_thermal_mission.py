@@ -170,7 +170,10 @@ def test_grid_convergence(short_mission, tmp_path):
 
 @pytest.mark.slow
 def test_total_derivatives_wrt_the_18_hx_variables(tmp_path):
-    data = short_case_data(tmp_path, solver={"newton_atol": 1e-9, "newton_rtol": 1e-12})
+    # the derivatives' exactness does not depend on the grid: 100 s segments, on which the
+    # perturbed Newton solves reach the 1e-9 tolerance the finite differences need
+    data = short_case_data(tmp_path, solver={"newton_atol": 1e-9, "newton_rtol": 1e-12},
+                           mission={"segment_length_s": 100.0})
     prob, case = _solve(data)
     final = f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine"
     of = [final, "limits.T_fuel_feed.max"]
