@@ -1,7 +1,6 @@
 """Air vehicle (AVS) components: point-mass relations, polar table, partials."""
 
 import numpy as np
-import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
@@ -11,18 +10,9 @@ from t2t_mdao.components.air_vehicle import (AirVehicle, DragExergyDestruction, 
 from t2t_mdao.components.constants import G0
 from t2t_mdao.data import data_path
 from t2t_mdao.drag_polar import CL_GRID, MACH_GRID, generic_polar, read_polar_csv
+from helpers import component_problem as _problem
 
 NN = 6
-
-
-def _problem(comp, **values):
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("c", comp, promotes=["*"])
-    prob.setup(force_alloc_complex=True)
-    for k, v in values.items():
-        prob.set_val(k, v)
-    prob.run_model()
-    return prob
 
 
 def _partials_ok(prob, tol=1e-9):

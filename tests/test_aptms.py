@@ -1,7 +1,6 @@
 """APTMS components and group: partials, first and second laws, closed-loop steady states."""
 
 import numpy as np
-import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
@@ -16,21 +15,12 @@ from t2t_mdao.components.thermal_components import (AeroHeating, AirCooledMass, 
 from t2t_mdao.components.thermal_equilibrium import solve_equilibrium
 from t2t_mdao.components.thermal_parameters import AptmsParameters
 from t2t_mdao.components.thermo import LHV_JP8, get_medium
+from helpers import component_problem as _problem
 
 NN = 4
 # complex step is exact to round-off; 1e-8 allows the Newton inversions inside (converged
 # to ~1e-13 relative) and large-magnitude entries (powers ~1e5 W).
 TOL = 1e-8
-
-
-def _problem(comp, **values):
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("c", comp, promotes=["*"])
-    prob.setup(force_alloc_complex=True)
-    for k, v in values.items():
-        prob.set_val(k, v)
-    prob.run_model()
-    return prob
 
 
 def _partials_ok(prob, tol=TOL, includes=None):

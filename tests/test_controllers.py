@@ -1,27 +1,17 @@
 """Controllers: smooth saturation, PI with anti-windup, set-point schedules."""
 
 import numpy as np
-import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from t2t_mdao.components.controllers import PIController, SetPoints, SmoothSaturation
 from t2t_mdao.components.thermal_parameters import PIParams
 from t2t_mdao.components.thermo import smooth_clip, smooth_max, smooth_step, softplus
+from helpers import component_problem as _problem
 
 # complex step is exact to round-off: partials agree to ~1e-12 relative; 1e-9 leaves margin
 # for the subtraction in the check itself.
 TOL = 1e-9
-
-
-def _problem(comp, **values):
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("c", comp, promotes=["*"])
-    prob.setup(force_alloc_complex=True)
-    for k, v in values.items():
-        prob.set_val(k, v)
-    prob.run_model()
-    return prob
 
 
 def test_smooth_functions_bounds_and_slopes():

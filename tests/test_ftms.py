@@ -1,7 +1,6 @@
 """FTMS components and group: partials, VCS second law, loop energy balances, steady states."""
 
 import numpy as np
-import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
@@ -11,21 +10,12 @@ from t2t_mdao.components.ftms import (BoostPump, FtmsFlows, FuelTank, VaporCycle
 from t2t_mdao.components.thermal_equilibrium import solve_equilibrium
 from t2t_mdao.components.thermal_parameters import FtmsParameters, VcsParams
 from t2t_mdao.components.thermo import get_medium
+from helpers import component_problem as _problem
 
 NN = 4
 # complex step is exact to round-off; 1e-8 covers the Newton inversions (~1e-13 relative)
 TOL = 1e-8
 JP8, PAO, AIR = get_medium("jp8"), get_medium("pao"), get_medium("air")
-
-
-def _problem(comp, **values):
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("c", comp, promotes=["*"])
-    prob.setup(force_alloc_complex=True)
-    for k, v in values.items():
-        prob.set_val(k, v)
-    prob.run_model()
-    return prob
 
 
 def _partials_ok(prob, includes=None):
