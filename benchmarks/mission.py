@@ -62,6 +62,10 @@ def bench(path):
     if "max_K" in s:
         print("  max " + ", ".join(f"{k} {v:.1f} K" for k, v in s["max_K"].items())
               + f"; IPP speed {s['ipp_max_speed_rpm']:.0f} rpm")
+    x = s["exergy_destroyed_GJ"]
+    print("  exergy destroyed " + ", ".join(
+        f"{k} {v:.2f} GJ ({100 * v / x['total']:.1f} %)" if k != "total" else f"{k} {v:.2f} GJ"
+        for k, v in x.items()))
 
 
 if __name__ == "__main__":

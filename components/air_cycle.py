@@ -16,7 +16,6 @@ import numpy as np
 import openmdao.api as om
 
 from .fluids import T_REF
-from .constants import P_STD
 from .thermo import LHV_JP8, get_medium, smooth_max
 
 

@@ -217,6 +217,21 @@ class AptmsPressures(om.ExplicitComponent):
         partials["P_supply", "P_amb"] = self._eval(inputs)[1]
 
 
+#: Entropy-generation outputs of the group (W/K) and what each covers: with its exchangers'
+#: entropy generation, the subsystem's exergy destruction (T2T-SPEC 8).
+APTMS_ENTROPY_SOURCES = {
+    "Sgen_lca_load": "LCA avionics heat into the PAO loop",
+    "Sgen_lca_reservoir": "LCA PAO reservoir (thermal mass and mixing)",
+    "Sgen_acm_compressor": "air-cycle compressor",
+    "Sgen_cooling_turbine": "air-cycle cooling turbine",
+    "Sgen_ipp_combustor": "IPP combustor",
+    "Sgen_power_turbine": "IPP power turbine",
+    "Sgen_cockpit_mixer": "cockpit supply mixer",
+    "Sgen_cockpit": "cockpit (heat loads, thermal mass)",
+    "Sgen_aca": "air-cooled avionics bay",
+}
+
+
 def aptms_state_info(params=None):
     """States of :class:`AptmsGroup`: local name -> rate output, target input, units, scaling.
 

@@ -1,13 +1,18 @@
 """Total-vehicle exergy balance (Riggins) and the exergy-destruction bookkeeping (T2T-SPEC 8).
 
-For the vehicle flying the prescribed trajectory,
+For the vehicle flying the prescribed trajectory (Riggins, Camberos and Moorhouse),
 
     F_x u = mdot_f (H* + u^2 / 2) - T_amb (S_irr,vehicle + S_wake + S_tanks)
 
-where ``F_x u`` is the mechanical power the net force puts into the vehicle's kinetic and
-potential energy, ``m V dV/dt + m g dh/dt``. The total exergy destroyed (vehicle, wake and
-tanks) is therefore the fuel exergy flow minus that power; what the subsystem models do not
-account for is the wake and the unmodelled losses.
+where ``F_x u`` is the mechanical power the net force puts into the vehicle's potential (and,
+with the acceleration term of the flight equation, kinetic) energy: ``m g dh/dt
+[+ m V dV/dt]``, the same physics as the thrust requirement of the air vehicle. Everything
+the fuel's exergy does not turn into mechanical energy ends as entropy of the atmosphere at
+its local temperature: the vehicle's total entropy generation (vehicle, wake and tanks) is
+``S_gen,vehicle = (Xdot_fuel - P_mech) / T_amb``, and its exergy destruction against the dead
+state ``T0`` (local ambient or fixed) is ``T0 S_gen,vehicle``, like every subsystem's
+``T0 S_gen``. What the subsystem models do not account for is the wake and the unmodelled
+losses.
 """
 
 import numpy as np
@@ -19,76 +24,167 @@ from .constants import G0
 SUBSYSTEMS = ("PS", "AVS", "APTMS", "FTMS")
 
 
+class SubsystemExergyDestruction(om.ExplicitComponent):
+    """Entropy generation and exergy destruction of one subsystem: the sum of its parts.
+
+    ``Sgen_<name> = sum_k Sgen_k`` and ``Xdot_des_<name> = T0 Sgen_<name>``.
+
+    Inputs
+    ------
+    T0 : (nn,), K, dead-state temperature
+    <term> : (nn,), W/K, for every name in ``terms``
+
+    Outputs
+    -------
+    Sgen_<name> : (nn,), W/K
+    Xdot_des_<name> : (nn,), W
+
+    Options
+    -------
+    num_nodes : int
+    name : str, the subsystem (output names)
+    terms : dict, input name -> description of the entropy generation it carries
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", types=int, desc="number of time nodes")
+        self.options.declare("name", types=str, desc="subsystem name")
+        self.options.declare("terms", types=dict, desc="input name -> description (W/K)")
+
+    def setup(self):
+        nn, name = self.options["num_nodes"], self.options["name"]
+        ar = np.arange(nn)
+        self.add_input("T0", val=288.15 * np.ones(nn), units="K", desc="dead-state temperature")
+        for term, desc in self.options["terms"].items():
+            self.add_input(term, val=np.zeros(nn), units="W/K", desc=desc)
+        self.add_output(f"Sgen_{name}", val=np.zeros(nn), units="W/K", ref=1e3,
+                        desc=f"entropy generation rate of the {name}")
+        self.add_output(f"Xdot_des_{name}", val=np.zeros(nn), units="W", ref=1e6,
+                        desc=f"exergy destruction rate of the {name}, T0 Sgen")
+        terms = list(self.options["terms"])
+        self.declare_partials(f"Sgen_{name}", terms, rows=ar, cols=ar, val=1.0)
+        self.declare_partials(f"Xdot_des_{name}", terms + ["T0"], rows=ar, cols=ar)
+
+    def compute(self, inputs, outputs):
+        name = self.options["name"]
+        s = sum((inputs[t] for t in self.options["terms"]), np.zeros(self.options["num_nodes"]))
+        outputs[f"Sgen_{name}"] = s
+        outputs[f"Xdot_des_{name}"] = inputs["T0"] * s
+
+    def compute_partials(self, inputs, partials):
+        name = self.options["name"]
+        out = f"Xdot_des_{name}"
+        s = sum((inputs[t] for t in self.options["terms"]), np.zeros(self.options["num_nodes"]))
+        for t in self.options["terms"]:
+            partials[out, t] = inputs["T0"]
+        partials[out, "T0"] = s
+
+
 class VehicleExergyBalance(om.ExplicitComponent):
     """Fuel exergy flow, mechanical power and total exergy destruction of the vehicle.
 
     Inputs
     ------
-    fuel_flow_total : (nn,), kg/s, engines plus IPP
+    fuel_flow_engines, fuel_flow_ipp : (nn,), kg/s
     H_star : (nn,), J/kg, fuel flow exergy
     V, V_rate, h_rate : (nn,), m/s, m/s**2, m/s
     mass : (nn,), kg
+    T_amb, T0 : (nn,), K, ambient and dead-state temperatures
     Xdot_des_<sub> : (nn,), W, for sub in PS, AVS, APTMS, FTMS
 
     Outputs
     -------
     Xdot_fuel : (nn,), W, mdot_f (H* + V^2/2)
-    P_mech : (nn,), W, m (V dV/dt + g dh/dt)
-    Xdot_des_total : (nn,), W, Xdot_fuel - P_mech
+    P_mech : (nn,), W, m (g dh/dt [+ V dV/dt])
+    S_gen_vehicle : (nn,), W/K, (Xdot_fuel - P_mech) / T_amb
+    Xdot_des_total : (nn,), W, T0 S_gen_vehicle
     Xdot_des_subsystems : (nn,), W, sum of the subsystem rates
     Xdot_des_wake_unmodelled : (nn,), W, total - subsystems
+
+    Options
+    -------
+    num_nodes : int
+    acceleration_term : bool, count m V dV/dt in the mechanical power (as in the thrust
+        requirement)
     """
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
+        self.options.declare("acceleration_term", default=False, types=bool,
+                             desc="count m V dV/dt in the mechanical power")
 
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        ins = [("fuel_flow_total", "kg/s", 1.0, "fuel flow, engines plus IPP"),
+        ins = [("fuel_flow_engines", "kg/s", 1.0, "installed engine fuel flow"),
+               ("fuel_flow_ipp", "kg/s", 0.0, "IPP fuel flow"),
                ("H_star", "J/kg", 4.32e7, "fuel flow exergy"), ("V", "m/s", 200.0, "airspeed"),
                ("V_rate", "m/s**2", 0.0, "rate of change of airspeed"),
-               ("h_rate", "m/s", 0.0, "altitude rate"), ("mass", "kg", 1e5, "vehicle mass")]
+               ("h_rate", "m/s", 0.0, "altitude rate"), ("mass", "kg", 1e5, "vehicle mass"),
+               ("T_amb", "K", 288.15, "ambient temperature"),
+               ("T0", "K", 288.15, "dead-state temperature")]
         ins += [(f"Xdot_des_{s}", "W", 0.0, f"exergy destruction rate of the {s}") for s in SUBSYSTEMS]
         for name, units, val, desc in ins:
             self.add_input(name, val=val * np.ones(nn), units=units, desc=desc)
-        for name, desc in (("Xdot_fuel", "fuel exergy flow mdot (H* + V^2/2)"),
-                           ("P_mech", "mechanical power m (V dV/dt + g dh/dt)"),
-                           ("Xdot_des_total", "total exergy destruction rate (vehicle + wake)"),
-                           ("Xdot_des_subsystems", "sum of the subsystem destruction rates"),
-                           ("Xdot_des_wake_unmodelled", "wake and unmodelled destruction rate")):
-            self.add_output(name, val=np.ones(nn), units="W", ref=1e7, desc=desc)
-        fuel = ["fuel_flow_total", "H_star", "V"]
-        mech = ["V", "V_rate", "h_rate", "mass"]
+        for name, units, ref, desc in (
+                ("Xdot_fuel", "W", 1e7, "fuel exergy flow mdot (H* + V^2/2)"),
+                ("P_mech", "W", 1e7, "mechanical power m (g dh/dt [+ V dV/dt])"),
+                ("S_gen_vehicle", "W/K", 1e5, "total entropy generation rate (vehicle + wake)"),
+                ("Xdot_des_total", "W", 1e7, "total exergy destruction rate (vehicle + wake)"),
+                ("Xdot_des_subsystems", "W", 1e7, "sum of the subsystem destruction rates"),
+                ("Xdot_des_wake_unmodelled", "W", 1e7, "wake and unmodelled destruction rate")):
+            self.add_output(name, val=np.ones(nn), units=units, ref=ref, desc=desc)
+        self._fuel = ["fuel_flow_engines", "fuel_flow_ipp", "H_star", "V"]
+        self._mech = ["mass", "h_rate"] + (["V", "V_rate"] if self.options["acceleration_term"]
+                                           else [])
+        both = sorted(set(self._fuel + self._mech))
         subs = [f"Xdot_des_{s}" for s in SUBSYSTEMS]
-        self.declare_partials("Xdot_fuel", fuel, rows=ar, cols=ar)
-        self.declare_partials("P_mech", mech, rows=ar, cols=ar)
+        self.declare_partials("Xdot_fuel", self._fuel, rows=ar, cols=ar)
+        self.declare_partials("P_mech", self._mech, rows=ar, cols=ar)
+        self.declare_partials("S_gen_vehicle", both + ["T_amb"], rows=ar, cols=ar)
         for out in ("Xdot_des_total", "Xdot_des_wake_unmodelled"):
-            self.declare_partials(out, sorted(set(fuel + mech)), rows=ar, cols=ar)
+            self.declare_partials(out, both + ["T_amb", "T0"], rows=ar, cols=ar)
         self.declare_partials("Xdot_des_subsystems", subs, rows=ar, cols=ar, val=1.0)
         self.declare_partials("Xdot_des_wake_unmodelled", subs, rows=ar, cols=ar, val=-1.0)
 
-    def compute(self, inputs, outputs):
-        mf, H, V = inputs["fuel_flow_total"], inputs["H_star"], inputs["V"]
-        m, Vr, hr = inputs["mass"], inputs["V_rate"], inputs["h_rate"]
+    def _terms(self, inputs):
+        mf = inputs["fuel_flow_engines"] + inputs["fuel_flow_ipp"]
+        H, V = inputs["H_star"], inputs["V"]
+        m, hr = inputs["mass"], inputs["h_rate"]
         xf = mf * (H + 0.5 * V**2)
-        pm = m * (V * Vr + G0 * hr)
+        spec = G0 * hr
+        d_mech = {"mass": spec, "h_rate": m * G0}
+        if self.options["acceleration_term"]:
+            spec = spec + V * inputs["V_rate"]
+            d_mech = {"mass": spec, "h_rate": m * G0, "V": m * inputs["V_rate"], "V_rate": m * V}
+        d_fuel = {"fuel_flow_engines": H + 0.5 * V**2, "fuel_flow_ipp": H + 0.5 * V**2,
+                  "H_star": mf, "V": mf * V}
+        return xf, m * spec, d_fuel, d_mech
+
+    def compute(self, inputs, outputs):
+        xf, pm, _, _ = self._terms(inputs)
+        Ta, T0 = inputs["T_amb"], inputs["T0"]
         subs = sum(inputs[f"Xdot_des_{s}"] for s in SUBSYSTEMS)
         outputs["Xdot_fuel"] = xf
         outputs["P_mech"] = pm
-        outputs["Xdot_des_total"] = xf - pm
+        outputs["S_gen_vehicle"] = (xf - pm) / Ta
+        outputs["Xdot_des_total"] = T0 / Ta * (xf - pm)
         outputs["Xdot_des_subsystems"] = subs
-        outputs["Xdot_des_wake_unmodelled"] = xf - pm - subs
+        outputs["Xdot_des_wake_unmodelled"] = T0 / Ta * (xf - pm) - subs
 
     def compute_partials(self, inputs, partials):
-        mf, H, V = inputs["fuel_flow_total"], inputs["H_star"], inputs["V"]
-        m, Vr, hr = inputs["mass"], inputs["V_rate"], inputs["h_rate"]
-        d_fuel = {"fuel_flow_total": H + 0.5 * V**2, "H_star": mf, "V": mf * V}
-        d_mech = {"V": m * Vr, "V_rate": m * V, "h_rate": m * G0, "mass": V * Vr + G0 * hr}
+        xf, pm, d_fuel, d_mech = self._terms(inputs)
+        Ta, T0 = inputs["T_amb"], inputs["T0"]
         for k, v in d_fuel.items():
             partials["Xdot_fuel", k] = v
         for k, v in d_mech.items():
             partials["P_mech", k] = v
+        for k in set(d_fuel) | set(d_mech):
+            d = d_fuel.get(k, 0.0) - d_mech.get(k, 0.0)
+            partials["S_gen_vehicle", k] = d / Ta
+            partials["Xdot_des_total", k] = T0 / Ta * d
+            partials["Xdot_des_wake_unmodelled", k] = T0 / Ta * d
+        partials["S_gen_vehicle", "T_amb"] = -(xf - pm) / Ta**2
         for out in ("Xdot_des_total", "Xdot_des_wake_unmodelled"):
-            for k in set(d_fuel) | set(d_mech):
-                partials[out, k] = d_fuel.get(k, 0.0) - d_mech.get(k, 0.0)
+            partials[out, "T_amb"] = -T0 * (xf - pm) / Ta**2
+            partials[out, "T0"] = (xf - pm) / Ta

@@ -340,7 +340,6 @@ class FtmsFlows(om.ExplicitComponent):
 
     def setup(self):
         nn, ar = _nodes(self)
-        p = self.options["params"]
         self.add_input("W_fuel_engines", val=np.ones(nn), units="kg/s", desc="engine fuel flow")
         self.add_input("W_fuel_ipp", val=0.035 * np.ones(nn), units="kg/s", desc="IPP fuel flow")
         self.add_input("u_hx5", val=0.5 * np.ones(nn), desc="HX5 ram-air valve command")
@@ -405,6 +404,22 @@ class FtmsFlows(om.ExplicitComponent):
         T, P = inputs["T_ram"], inputs["P_ram"]
         d = P / (R_AIR * T * self.options["params"].pao.rho_ref)
         return d, -d / T, d / P
+
+
+#: Entropy-generation outputs of the group (W/K) and what each covers: with its exchangers'
+#: entropy generation, the subsystem's exergy destruction (T2T-SPEC 8).
+FTMS_ENTROPY_SOURCES = {
+    "Sgen_tank": "fuel tank (recirculation mixing, wall heat)",
+    "Sgen_pump": "fuel pumps",
+    "Sgen_fuel_loads": "fuel-cooled loads (hydraulics, ESG, FADEC)",
+    "Sgen_hx6_mixer": "HX 6 bypass mixer",
+    "Sgen_vcs": "vapour-cycle system",
+    "Sgen_ptmsc": "PTMSC/ICC heat into the FTMS PAO loop",
+    "Sgen_ftms_reservoir": "FTMS PAO reservoir",
+    "Sgen_hx5_mixer": "HX 5 bypass mixer",
+    "Sgen_bearings": "engine-bearing heat into the EFTMS PAO loop",
+    "Sgen_eftms_reservoir": "EFTMS PAO reservoir",
+}
 
 
 def ftms_state_info(params=None):

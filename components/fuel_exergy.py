@@ -168,6 +168,8 @@ class FuelExergy(om.ExplicitComponent):
         outputs["H_star_over_LHV"] = H / self.options["LHV"]
 
     def compute_partials(self, inputs, partials):
+        if self.options["model"] == "lhv":
+            return
         _, dT, dP = self.options["surrogate"].exergy(inputs["T0"], inputs["P0"])
         L = self.options["LHV"]
         partials["H_star", "T0"] = dT

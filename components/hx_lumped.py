@@ -349,7 +349,6 @@ class LumpedHX(om.ExplicitComponent):
             dQ = combine((dTox, dhA_x), (hAx, dTo_x), (-hAx, {"T_w": 1.0}))
             D["Q"].append(dQ)
             capx = cap[:, x]
-            dC_x = {kk: v[:, x] for kk, v in d_C.items()}
             drate = combine((dh_io[:, x] / capx, {"mdot": 1.0}),
                             (mdot[:, x] * cp[:, x] / capx, {"T_in": 1.0}),
                             (-mdot[:, x] * cp_o[:, x] / capx, dTo_x), (-1.0 / capx, dQ),

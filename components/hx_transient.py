@@ -765,7 +765,7 @@ class HXOutletsAndDuty(_HXBase):
 
     def setup(self):
         nn, n = self._common_setup()
-        ix, sp = self.ix, self.sp
+        ix = self.ix
         self._add_field_input("T_fluid", "K", "cell temperature of each stream")
         self._add_field_input("Q_wall", "W", "heat flow from each stream into the wall", 0.0)
         self._add_field_input("P_fluid", "Pa", "pressure at each cell outlet", P_STD)

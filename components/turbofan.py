@@ -1080,7 +1080,8 @@ OUTPUT_NAMES = tuple(o[0] for o in OUTPUTS)
 #: Installed totals: (name, per-engine source).
 TOTALS = (("fuel_flow_total", "fuel_flow"), ("thrust_total", "thrust"),
           ("thrust_max_total", "thrust_max"), ("thrust_idle_total", "thrust_idle"),
-          ("thrust_shortfall_total", "thrust_shortfall"), ("oil_heat_total", "oil_heat"))
+          ("thrust_shortfall_total", "thrust_shortfall"), ("oil_heat_total", "oil_heat"),
+          ("S_gen_installed", "S_gen_total"), ("exhaust_exergy_installed", "exhaust_exergy"))
 #: Outputs of the maximum-thrust and idle points (only with ``limits=True``).
 LIMIT_OUTPUTS = ("thrust_max", "thrust_idle", "throttle", "thrust_excess")
 #: Outputs that do not depend on the thrust requirement.

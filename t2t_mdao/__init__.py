@@ -10,6 +10,14 @@ run_case(path_or_dict, out=...)
     One mission simulation (``t2t run``), returns the ``summary.json`` dict.
 build_mission_problem(case)
     Unconfigured mission ``om.Problem`` (pre-mission HX bank + dymos trajectory).
+optimize_case(path_or_dict, objective=..., out=...)
+    Mission-integrated HX optimization (``t2t optimize``), returns the ``optimization.json``
+    dict.
+build_optimization_problem(case)
+    The mission problem with the 18 HX design variables, constraints and objective, no
+    driver, for your own driver.
+compare_runs(dirs, out=...)
+    Side-by-side tables of run folders (``t2t compare``).
 """
 
 __version__ = "0.1.0"
@@ -17,6 +25,9 @@ __version__ = "0.1.0"
 from .hx_sizing import build_hx_sizing_problem, load_sizing_case, size_hx  # noqa: E402,F401
 from .problems import build_mission_problem, initialize_mission  # noqa: E402,F401
 from .run import run_case  # noqa: E402,F401
+from .optimize import build_optimization_problem, optimize_case  # noqa: E402,F401
+from .compare import compare_runs  # noqa: E402,F401
 
 __all__ = ["size_hx", "build_hx_sizing_problem", "load_sizing_case", "run_case",
-           "build_mission_problem", "initialize_mission"]
+           "build_mission_problem", "initialize_mission", "optimize_case",
+           "build_optimization_problem", "compare_runs"]

@@ -36,11 +36,38 @@ def _cmd_run(args):
     print(format_summary(summary), flush=True)
 
 
+def _cmd_optimize(args):
+    from .optimize import optimize_case
+
+    res = optimize_case(args.case, objective=args.objective, out=args.out, start=args.start,
+                        maxiter=args.maxiter, verbose=True)
+    print(format_optimization(res), flush=True)
+
+
+def format_optimization(res):
+    """A few lines of an optimization result for the terminal."""
+    return "\n".join([
+        f"optimization ({res['objective']}, start {res['start']}, {res['driver']}): "
+        f"{'converged' if res['success'] else 'NOT converged'} - {res['message']}",
+        f"  objective {res['initial']:.6g} -> {res['final']:.6g} {res['objective_units']} "
+        f"({res['improvement_percent']:.3f} %)",
+        f"  {res['iterations']} iterations, {res['model_evaluations']} model and "
+        f"{res['gradient_evaluations']} gradient evaluations ({res['failed_evaluations']} "
+        f"failed), max constraint violation {res['max_constraint_violation']:.2e}, "
+        f"{res['wall_s']:.1f} s"])
+
+
 def _cmd_report(args):
     from .reports import rebuild_report
 
     plots = rebuild_report(args.dir)
     print(f"rebuilt report.html and {len(plots)} plots in {args.dir}", flush=True)
+
+
+def _cmd_compare(args):
+    from .compare import compare_runs, format_comparison
+
+    print(format_comparison(compare_runs(args.dirs, out=args.out)), flush=True)
 
 
 def format_summary(summary):
@@ -85,9 +112,32 @@ def build_parser():
     p.add_argument("--out", default=None, help="output folder (default reports/<case name>/)")
     p.set_defaults(func=_cmd_run)
 
+    p = sub.add_parser("optimize", help="mission-integrated optimization of the six exchangers",
+                       description="Minimize the mission fuel or the total exergy destroyed "
+                                   "over the 18 HX design variables (T2T-SPEC 9); writes what "
+                                   "`t2t run` writes at the optimum plus optimization.json, "
+                                   "driver_cases.sql and convergence.png.")
+    p.add_argument("case", help="thermal mission case file, e.g. cases/optimize_fuel.toml")
+    p.add_argument("--objective", default=None, choices=("fuel", "exergy"),
+                   help="what to minimize (default: the case's optimize.objective)")
+    p.add_argument("--start", default=None, choices=("individual", "center"),
+                   help="start point (default: the case's optimize.start)")
+    p.add_argument("--maxiter", type=int, default=None, help="optimizer iterations")
+    p.add_argument("--out", default=None,
+                   help="output folder (default reports/optimize_<objective>/)")
+    p.set_defaults(func=_cmd_optimize)
+
     p = sub.add_parser("report", help="rebuild plots and report.html from a run's recorder")
     p.add_argument("dir", help="a folder written by `t2t run` or `t2t optimize`")
     p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser("compare", help="side-by-side tables of several runs",
+                       description="Fuel split, exergy destroyed by subsystem and HX sizes of "
+                                   "several run folders side by side.")
+    p.add_argument("dirs", nargs="+", help="folders written by `t2t run` or `t2t optimize`")
+    p.add_argument("--out", default=None,
+                   help="also write comparison.json and comparison.html to this folder")
+    p.set_defaults(func=_cmd_compare)
     return parser
 
 

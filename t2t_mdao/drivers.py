@@ -1,7 +1,9 @@
-"""Optimizer drivers: pyOptSparse (IPOPT/SNOPT) when it is installed, SciPy SLSQP otherwise."""
+"""Optimizer drivers: pyOptSparse (IPOPT/SNOPT) when it is installed, SciPy SLSQP otherwise
+(optionally backing off from failed model evaluations)."""
 
 import importlib.util
 
+import numpy as np
 import openmdao.api as om
 
 
@@ -26,7 +28,69 @@ def pyoptsparse_optimizer():
     return None
 
 
-def make_optimizer_driver(maxiter=200, tol=1e-8, optimizer=None, disp=False):
+class BackOffScipyDriver(om.ScipyOptimizeDriver):
+    """``ScipyOptimizeDriver`` that backs off from failed model evaluations.
+
+    A model evaluation that raises ``om.AnalysisError`` (a Newton solve that does not
+    converge, an exchanger that cannot be sized) restores the model's outputs to its last
+    converged evaluation and reports that evaluation's constraints and its objective times
+    ``1 + penalty``: the SLSQP line search then shortens the step. After ``max_failures``
+    failures the error propagates (the optimizer stops; the recorder holds every evaluation).
+    """
+
+    def _declare_options(self):
+        super()._declare_options()
+        self.options.declare("max_failures", default=10, types=int, lower=0,
+                             desc="failed evaluations to back off from before stopping")
+        self.options.declare("penalty", default=0.1, types=float, lower=0.0,
+                             desc="relative objective penalty of a failed evaluation")
+
+    def _setup_driver(self, problem):
+        super()._setup_driver(problem)
+        self.failed_evaluations = 0
+        self._last_good = None
+
+    def run(self):
+        """Run the optimization (a fresh count of failed evaluations)."""
+        self.failed_evaluations = 0
+        self._last_good = None
+        return super().run()
+
+    def _snapshot(self, f):
+        # the whole output vector: states, Newton unknowns and the design variables
+        self._last_good = (self._problem().model._outputs.asarray().copy(),
+                           float(np.real(f)), self._con_cache)
+
+    def restore_last_good(self):
+        """Return the model to its last converged evaluation (after the optimizer stopped on
+        a failure); False if there is none."""
+        if self._last_good is None:
+            return False
+        self._problem().model._outputs.set_val(self._last_good[0])
+        return True
+
+    def _objfunc(self, x_new):
+        model = self._problem().model
+        if self._last_good is None:
+            # the driver's initial run converged (it raises otherwise): the first fallback
+            self._snapshot(next(iter(self.get_objective_values().values())))
+        f = super()._objfunc(x_new)
+        exc = self._exc_info
+        if exc is None:
+            self._snapshot(f)
+            return f
+        if (not issubclass(exc[0], om.AnalysisError)
+                or self.failed_evaluations >= self.options["max_failures"]):
+            return f  # re-raised when SciPy returns
+        self._exc_info = None
+        self.failed_evaluations += 1
+        outputs, f_good, cons = self._last_good
+        model._outputs.set_val(outputs)
+        self._con_cache = cons
+        return f_good + self.options["penalty"] * max(abs(f_good), 1.0)
+
+
+def make_optimizer_driver(maxiter=200, tol=1e-8, optimizer=None, disp=False, back_off=None):
     """Return a gradient-based optimizer driver.
 
     Parameters
@@ -40,9 +104,15 @@ def make_optimizer_driver(maxiter=200, tol=1e-8, optimizer=None, disp=False):
         best installed one is used.
     disp : bool
         Let the optimizer print its progress.
+    back_off : dict, optional
+        ``max_failures`` and ``penalty`` of a :class:`BackOffScipyDriver` for SciPy SLSQP
+        (pyOptSparse's optimizers back off from failed evaluations themselves).
     """
     name = optimizer or pyoptsparse_optimizer() or "SLSQP"
     if name == "SLSQP":
+        if back_off is not None:
+            return BackOffScipyDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=disp,
+                                      **back_off)
         return om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=disp)
     driver = om.pyOptSparseDriver(optimizer=name, print_results=disp)
     if name == "IPOPT":

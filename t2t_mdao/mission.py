@@ -15,6 +15,8 @@ from dymos.models.atmosphere import USatm1976Comp
 
 from t2t_mdao.components.air_vehicle import AirVehicle
 from t2t_mdao.components.electrical import DUTY_LOADS, ElectricalPowerBalance
+from t2t_mdao.components.exergy_balance import SubsystemExergyDestruction, VehicleExergyBalance
+from t2t_mdao.components.fuel_exergy import FuelExergy
 from t2t_mdao.components.fuel_system import FuelConsumption
 from t2t_mdao.components.segment_profile import SegmentProfile
 from t2t_mdao.components.constants import P_STD, T_STD
@@ -119,7 +121,8 @@ class ThrustSplit(om.ExplicitComponent):
 ENGINE_OUTPUTS = (("fuel_flow_total", "fuel_flow_engines"), ("thrust_total", "thrust"),
                   ("thrust_max_total", "thrust_max"), ("thrust_idle_total", "thrust_idle"),
                   ("thrust_shortfall_total", "thrust_shortfall"), ("oil_heat", "oil_heat"),
-                  ("S_gen_total", "S_gen_PS"), ("Tt13", "T_fan_exit"), ("Pt13", "P_fan_exit"),
+                  ("S_gen_installed", "S_gen_PS"), ("exhaust_exergy_installed", "exhaust_exergy_PS"),
+                  ("Tt13", "T_fan_exit"), ("Pt13", "P_fan_exit"),
                   ("Tt3", "T_hpc_exit"), ("Pt3", "P_hpc_exit"), ("T4", "T4"), ("TSFC", "TSFC"),
                   ("throttle", "throttle"))
 
@@ -142,8 +145,10 @@ class T2TMissionODE(om.Group):
 
     Subsystems: ``profile`` (prescribed altitude, Mach and duty loads), ``atmos`` (dymos'
     1976 US standard atmosphere), ``dead_state``, ``avs`` (air vehicle), ``reps``
-    (generator offtake), ``engine`` (turbofans), ``fuel`` (fuel accounting); the thermal
-    subsystems join through ``extra_subsystems``.
+    (generator offtake), ``engine`` (turbofans), ``fuel`` (fuel accounting), the exergy
+    bookkeeping (``fuel_exergy``, ``exergy_ps``, the thermal systems' ``exergy_aptms`` and
+    ``exergy_ftms``, ``exergy``: the vehicle balance); the thermal subsystems join through the
+    ``thermal`` option.
 
     Options
     -------
@@ -155,7 +160,8 @@ class T2TMissionODE(om.Group):
         ``engine_builder(num_nodes, case) -> (om.System, promoted outputs)``; the system
         takes the promoted inputs T_amb, P_amb, mach, thrust_req, W_bleed_fan, W_bleed_hpc,
         P_offtake (per engine) and T_fuel, and promotes (at least) fuel_flow_engines,
-        thrust, thrust_max, thrust_idle and thrust_shortfall (installed totals).
+        thrust, thrust_max, thrust_idle, thrust_shortfall, S_gen_PS and exhaust_exergy_PS
+        (installed totals).
         Default: :func:`turbofan_builder`.
     """
 
@@ -224,10 +230,39 @@ class T2TMissionODE(om.Group):
                 self.nonlinear_solver = newton
                 self.linear_solver = om.DirectSolver()
         self.add_subsystem("fuel", FuelConsumption(num_nodes=nn), promotes_inputs=["*"])
+        # exergy (T2T-SPEC 8): fuel exergy, subsystem destruction, the vehicle balance
+        self.add_subsystem("fuel_exergy", FuelExergy(num_nodes=nn, model=d["mission"]["fuel_exergy"],
+                                                     surrogate=case.fuel_surrogate),
+                           promotes=["*"])
+        self.add_subsystem("exergy_ps", SubsystemExergyDestruction(
+            num_nodes=nn, name="PS", terms={"S_gen_PS": "entropy generation of the engines' "
+                                                         "components (installed)"}),
+            promotes=["*"])
+        if thermal:
+            thermal.add_exergy(self, nn)
+        self.add_subsystem("exergy", VehicleExergyBalance(
+            num_nodes=nn, acceleration_term=d["mission"]["acceleration_term"]), promotes=["*"])
 
 
 def _num_segments(seg, mission):
     return max(mission["min_segments"], int(round(seg.duration / mission["segment_length_s"])))
+
+
+def segment_transcription(seg, case):
+    """The dymos transcription of one mission segment's phase."""
+    m = case.data["mission"]
+    return dm.GaussLobatto(num_segments=_num_segments(seg, m), order=m["order"],
+                           solve_segments="forward")
+
+
+def phase_grids(case):
+    """Grid data of every phase (node positions, segment indices), before any setup."""
+    grids = []
+    for seg in case.segments:
+        tx = segment_transcription(seg, case)
+        tx.init_grid()
+        grids.append(tx.grid_data)
+    return grids
 
 
 def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
@@ -242,13 +277,11 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
     timeseries : sequence of str
         Extra ODE outputs to add to every phase's timeseries.
     """
-    m = case.data["mission"]
     sol = case.data["solver"]
     traj = dm.Trajectory()
     names = []
     for seg in case.segments:
-        tx = dm.GaussLobatto(num_segments=_num_segments(seg, m), order=m["order"],
-                             solve_segments="forward")
+        tx = segment_transcription(seg, case)
         phase = dm.Phase(ode_class=T2TMissionODE, transcription=tx,
                          ode_init_kwargs={"segment": seg, "case": case,
                                           "engine_builder": engine_builder, "thermal": thermal,
@@ -308,4 +341,6 @@ STATIC_PARAMETERS = {"m_empty_payload": "kg", "S_ref": "m**2", "m_hx": "kg"}
 #: ODE outputs recorded in every phase's timeseries.
 DEFAULT_TIMESERIES = ("h", "mach", "h_rate", "T_amb", "P_amb", "rho", "V", "q", "gamma", "mass",
                       "CL", "CL_required", "CD", "drag", "thrust_required", "Xdot_des_AVS",
-                      "P_offtake", "Q_generator", "T0") + tuple(n for _, n in ENGINE_OUTPUTS)
+                      "P_offtake", "Q_generator", "T0", "H_star", "H_star_over_LHV",
+                      "Xdot_fuel", "P_mech", "S_gen_vehicle", "Xdot_des_total",
+                      "Xdot_des_wake_unmodelled", "Sgen_PS", "Xdot_des_PS") + tuple(n for _, n in ENGINE_OUTPUTS)

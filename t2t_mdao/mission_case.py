@@ -36,6 +36,12 @@ MISSION_SCHEMA = {
                                    doc="add m dV/dt to the thrust requirement (T2T-SPEC 3)"),
         "dead_state": Field(str, "local_ambient", choices=("local_ambient", "fixed"),
                             doc="exergy dead state: local ambient or 298.15 K / 101.325 kPa"),
+        "fuel_exergy": Field(str, "lhv", choices=("lhv", "surrogate"),
+                             doc="fuel flow exergy H*: the LHV or the JP-8 surrogate's Gibbs "
+                                 "energy at the dead state (T2T-SPEC 8)"),
+        "fuel_surrogate": Field(str, "data/jp8_surrogate.csv",
+                                doc="surrogate mixture of the 'surrogate' fuel exergy (its "
+                                    "formation data: jp8_surrogate_thermo.csv beside it)"),
     },
     "vehicle": {
         "S_ref_m2": Field(float, 478.0, lo=1.0, hi=5000.0, doc="reference area, m^2"),
@@ -108,6 +114,7 @@ class MissionCase:
     polar: dict
     duty_units: dict
     path: Path = None
+    fuel_surrogate: object = None  # SurrogateFuel of the 'surrogate' fuel exergy
 
     @property
     def duration(self):
@@ -247,12 +254,21 @@ def load_mission_case(case):
         raise UserInputError(f"{where}vehicle.drag_polar: {exc}") from None
     if np.any(polar["cd"] <= 0):
         raise UserInputError(f"{polar_path}: CD must be > 0 everywhere")
+    surrogate = None
+    if m["fuel_exergy"] == "surrogate":
+        from .data import read_jp8_surrogate
+
+        sur_path = resolve_path(m["fuel_surrogate"], base, "mission.fuel_surrogate", where)
+        try:
+            surrogate = read_jp8_surrogate(sur_path, sur_path.parent / "jp8_surrogate_thermo.csv")
+        except (ValueError, KeyError, OSError) as exc:
+            raise UserInputError(f"{where}mission.fuel_surrogate: {exc}") from None
     return MissionCase(name=data["case"]["name"], data=data, segments=segments, polar=polar,
-                       duty_units=units, path=path)
+                       duty_units=units, path=path, fuel_surrogate=surrogate)
 
 
-#: Sections other modules validate themselves.
-EXTRA_SECTIONS = {}
+#: Sections other modules validate themselves: name -> the module that does.
+EXTRA_SECTIONS = {"optimize": "t2t_mdao.optimize (OPTIMIZE_SCHEMA)"}
 
 
 def _thermal_schema():

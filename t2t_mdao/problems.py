@@ -10,10 +10,10 @@ import openmdao.api as om
 
 from .casefile import resolve_path
 from .hx_sizing import load_sizing_case
-from .mission import FUEL_STATES, build_trajectory, turbofan_builder
+from .mission import FUEL_STATES, build_trajectory, phase_grids, turbofan_builder
 from .mission_case import MissionCase, load_mission_case
 from .premission import HXDesignBank, read_hx_sizes
-from .thermal import ThermalSystem
+from .thermal import HX_IDS, ThermalSystem
 
 
 def _base_dir(case):
@@ -54,7 +54,8 @@ def build_mission_problem(case, engine_builder=None, name=None):
     for pname, (_, src, _, _) in (thermal.static_parameters() if thermal else {}).items():
         prob.model.connect(src, f"traj.parameters:{pname}")
     if thermal is not None:
-        _add_mission_limits(prob, case, traj)
+        _add_mission_limits(prob, case)
+    _add_exergy_totals(prob, case, thermal)
     prob.case = case
     prob.thermal = thermal
     prob.engine_builder = engine_builder or turbofan_builder
@@ -67,16 +68,47 @@ MISSION_LIMITS = {"T_fuel_feed": ("K", 20.0), "T_tank": ("K", 20.0), "T_lca": ("
                   "ipp_TIT": ("K", 5.0), "N_ipp": ("rpm", 0.05)}
 
 
-def _add_mission_limits(prob, case, traj):
+def _add_mission_limits(prob, case):
     from t2t_mdao.components.mission_limits import MissionMaximum
 
     limits = prob.model.add_subsystem("limits", om.Group())
-    sizes = [traj._phases[s.name].options["transcription"].grid_data.num_nodes
-             for s in case.segments]
+    sizes = [g.num_nodes for g in phase_grids(case)]
     for name, (units, rho) in MISSION_LIMITS.items():
         limits.add_subsystem(name, MissionMaximum(sizes=sizes, units=units, rho=rho, desc=name))
         for k, seg in enumerate(case.segments):
             prob.model.connect(f"traj.{seg.name}.timeseries.{name}", f"limits.{name}.x_{k}")
+
+
+#: Mission totals of the exergy analysis (``exergy.<name>``, J): timeseries and description.
+EXERGY_TOTALS = {
+    "X_fuel": ("Xdot_fuel", "fuel exergy flow"),
+    "W_mech": ("P_mech", "mechanical power"),
+    "X_des_total": ("Xdot_des_total", "total exergy destruction rate"),
+    "X_des_PS": ("Xdot_des_PS", "PS exergy destruction rate"),
+    "X_des_AVS": ("Xdot_des_AVS", "AVS exergy destruction rate"),
+    "X_des_wake_unmodelled": ("Xdot_des_wake_unmodelled", "wake and unmodelled destruction rate"),
+    "X_exhaust_PS": ("exhaust_exergy_PS", "engines' exhaust flow exergy"),
+}
+#: ... and those of the thermal subsystems.
+THERMAL_EXERGY_TOTALS = {
+    "X_des_APTMS": ("Xdot_des_APTMS", "APTMS exergy destruction rate"),
+    "X_des_FTMS": ("Xdot_des_FTMS", "FTMS exergy destruction rate"),
+    **{f"X_des_hx{i}": (f"hx{i}_Xdot_des", f"HX {i} exergy destruction rate") for i in HX_IDS},
+}
+
+
+def _add_exergy_totals(prob, case, thermal):
+    """Mission integrals of the exergy rates (``exergy.<name>``, J; T2T-SPEC 8)."""
+    from t2t_mdao.components.mission_limits import MissionIntegral, segment_weights
+
+    totals = {**EXERGY_TOTALS, **(THERMAL_EXERGY_TOTALS if thermal is not None else {})}
+    weights = [segment_weights(g.node_ptau, g.segment_indices, seg.duration)
+               for g, seg in zip(phase_grids(case), case.segments)]
+    prob.model.add_subsystem("exergy", MissionIntegral(
+        weights=weights, quantities={k: ("W", "J", desc) for k, (_, desc) in totals.items()}))
+    for name, (series, _) in totals.items():
+        for k, seg in enumerate(case.segments):
+            prob.model.connect(f"traj.{seg.name}.timeseries.{series}", f"exergy.{name}_{k}")
 
 
 #: Fuel burn rate of the initial guess, kg/s (the mission's average).

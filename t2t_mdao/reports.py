@@ -46,7 +46,19 @@ MISSION_PLOTS = {
         (f"hx{i}_T_out", "K", f"HX {i}", 1.0, 0) for i in "123456"]),
     "hx_outlet_hot": ("Heat-exchanger hot-side outlet temperatures", "temperature, K", [
         (f"hx{i}_T_out", "K", f"HX {i}", 1.0, 1) for i in "123456"]),
+    # exergy (T2T-SPEC 8)
+    "exergy_destruction_rate": ("Exergy destruction rate by subsystem", "rate, MW",
+                                [("Xdot_des_total", "MW", "total (Riggins)", 1.0)]
+                                + [(f"Xdot_des_{s}", "MW", s, 1.0)
+                                   for s in ("PS", "AVS", "APTMS", "FTMS")]
+                                + [("Xdot_des_wake_unmodelled", "MW", "wake/unmodelled", 1.0)]),
+    "hx_exergy_destruction": ("Heat-exchanger exergy destruction rate", "rate, kW", [
+        (f"hx{i}_Xdot_des", "kW", f"HX {i}", 1.0) for i in "123456"]),
 }
+
+#: Subsystem destruction rates of the cumulative plot: (timeseries, label).
+EXERGY_SERIES = (("Xdot_des_PS", "PS"), ("Xdot_des_AVS", "AVS"), ("Xdot_des_APTMS", "APTMS"),
+                 ("Xdot_des_FTMS", "FTMS"), ("Xdot_des_wake_unmodelled", "wake/unmodelled"))
 
 
 def phase_names(case):
@@ -85,8 +97,26 @@ def load_final_case(run_dir):
     return reader.get_case("final")
 
 
+def _finish(fig, ax, case, phases, out_dir, stem, title, ylabel, legend):
+    bounds = [case.get_val(f"traj.{ph}.timeseries.time", units="s").ravel()[0] for ph in phases]
+    for b in bounds[1:]:
+        ax.axvline(b, color="0.85", lw=0.6, zorder=0)
+    ax.set_xlabel("mission time, s")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.set_xlim(0.0, None)
+    ax.grid(alpha=0.3)
+    if legend:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(Path(out_dir) / f"{stem}.png", dpi=110)
+    plt.close(fig)
+    return f"{stem}.png"
+
+
 def plot_mission(case, out_dir, plots=None):
-    """Write one PNG per entry of ``plots`` (default :data:`MISSION_PLOTS`); return names."""
+    """Write one PNG per entry of ``plots`` (default :data:`MISSION_PLOTS`, then the exergy
+    plots of :func:`plot_exergy`); return the file names."""
     out_dir = Path(out_dir)
     phases = phase_names(case)
     written = []
@@ -103,20 +133,53 @@ def plot_mission(case, out_dir, plots=None):
         if not drawn:
             plt.close(fig)
             continue
-        bounds = [case.get_val(f"traj.{ph}.timeseries.time", units="s").ravel()[0] for ph in phases]
-        for b in bounds[1:]:
-            ax.axvline(b, color="0.85", lw=0.6, zorder=0)
-        ax.set_xlabel("mission time, s")
-        ax.set_ylabel(ylabel)
-        ax.set_title(title)
-        ax.set_xlim(0.0, None)
-        ax.grid(alpha=0.3)
-        if len(series) > 1:
-            ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(out_dir / f"{stem}.png", dpi=110)
+        written.append(_finish(fig, ax, case, phases, out_dir, stem, title, ylabel,
+                               len(series) > 1))
+    if plots is None:
+        written += plot_exergy(case, out_dir, phases)
+    return written
+
+
+def _cumulative(t, y):
+    """Running trapezoidal integral (the timeseries repeats the nodes shared by phases)."""
+    return np.concatenate([[0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))])
+
+
+def plot_exergy(case, out_dir, phases=None):
+    """Cumulative exergy destruction by subsystem and the dead-state comparison (PNG names).
+
+    The dead-state plot draws the vehicle's total destruction rate ``T0 S_gen,vehicle`` for
+    both dead states of T2T-SPEC 8: the entropy generation is the run's; only ``T0``
+    changes (local ambient or 298.15 K).
+    """
+    from t2t_mdao.components.constants import T_STD
+
+    phases = phases or phase_names(case)
+    written = []
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    drawn = 0
+    for name, label in EXERGY_SERIES:
+        ts = timeseries(case, name, "W", phases)
+        if ts is None:
+            continue
+        t, y = ts
+        ax.plot(t, _cumulative(t, y[:, 0]) / 1e9, label=label, lw=1.4)
+        drawn += 1
+    if drawn:
+        written.append(_finish(fig, ax, case, phases, out_dir, "exergy_cumulative",
+                               "Cumulative exergy destruction", "destroyed, GJ", True))
+    else:
         plt.close(fig)
-        written.append(f"{stem}.png")
+    S = timeseries(case, "S_gen_vehicle", "W/K", phases)
+    Ta = timeseries(case, "T_amb", "K", phases)
+    if S is not None and Ta is not None:
+        fig, ax = plt.subplots(figsize=(9, 3.6))
+        t, s = S[0], S[1][:, 0]
+        ax.plot(t, Ta[1][:, 0] * s / 1e6, lw=1.4, label="dead state: local ambient")
+        ax.plot(t, T_STD * s / 1e6, lw=1.4, label=f"dead state: fixed {T_STD} K / 101.325 kPa")
+        written.append(_finish(fig, ax, case, phases, out_dir, "exergy_dead_state",
+                               "Total exergy destruction rate: dead-state choice",
+                               "rate, MW", True))
     return written
 
 

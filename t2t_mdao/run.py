@@ -44,8 +44,6 @@ def thermal_summary(prob, case):
     def peak(name, units):
         return float(np.max(_phase_values(prob, case, name, units)))
 
-    sgen = np.concatenate([_phase_values(prob, case, f"hx{i}_Sgen", "W/K")
-                           for i in HX_IDS])
     return {
         "max_K": {"fuel_tank": peak("T_tank", "K"), "fuel_feed": peak("T_fuel_feed", "K"),
                   "LCA": peak("T_lca", "K"), "ACA": peak("T_aca", "K"),
@@ -54,7 +52,47 @@ def thermal_summary(prob, case):
                      "IPP_TIT": thermal.params.aptms.ipp.TIT_max},
         "ipp_max_speed_rpm": peak("N_ipp", "rpm"),
         "ipp_speed_limit_rpm": thermal.params.aptms.ipp.N_max,
-        "min_entropy_generation_W_per_K": float(np.min(sgen)),
+    }
+
+
+def exergy_summary(prob, case):
+    """Exergy destroyed by subsystem (GJ), shares, fuel exergy and entropy-generation minima.
+
+    ``exergy_destroyed_GJ`` are the mission integrals of :func:`~t2t_mdao.problems.
+    build_mission_problem`'s ``exergy`` group; ``min_entropy_generation_W_per_K`` is the
+    smallest rate of any subsystem, exchanger or of the wake at any node (>= 0: second law).
+    """
+    thermal = getattr(prob, "thermal", None) is not None
+
+    def gj(name):
+        return float(prob.get_val(f"exergy.{name}", units="GJ")[0])
+
+    subsystems = ("PS", "AVS") + (("APTMS", "FTMS") if thermal else ())
+    destroyed = {"total": gj("X_des_total")}
+    destroyed.update({sub: gj(f"X_des_{sub}") if sub in subsystems else 0.0
+                      for sub in ("PS", "AVS", "APTMS", "FTMS")})
+    destroyed["wake_unmodelled"] = gj("X_des_wake_unmodelled")
+    T0 = _phase_values(prob, case, "T0", "K")
+    rates = {sub: _phase_values(prob, case, f"Xdot_des_{sub}", "W") / T0 for sub in subsystems}
+    rates["wake_unmodelled"] = _phase_values(prob, case, "Xdot_des_wake_unmodelled", "W") / T0
+    if thermal:
+        rates.update({f"HX{i}": _phase_values(prob, case, f"hx{i}_Sgen", "W/K") for i in HX_IDS})
+    minima = {k: float(np.min(v)) for k, v in rates.items()}
+    ratio = _phase_values(prob, case, "H_star_over_LHV")
+    m = case.data["mission"]
+    return {
+        "exergy_destroyed_GJ": destroyed,
+        "exergy_share_of_total": {k: v / destroyed["total"] for k, v in destroyed.items()
+                                  if k != "total"},
+        "exergy_GJ": {"fuel_in": gj("X_fuel"), "mechanical_work": gj("W_mech"),
+                      "PS_exhaust_flow_engine_frame": gj("X_exhaust_PS"),
+                      **({f"HX{i}_destroyed": gj(f"X_des_hx{i}") for i in HX_IDS} if thermal
+                         else {})},
+        "fuel_exergy": {"model": m["fuel_exergy"], "H_star_over_LHV_min": float(np.min(ratio)),
+                        "H_star_over_LHV_max": float(np.max(ratio))},
+        "dead_state": m["dead_state"],
+        "min_entropy_generation_W_per_K": min(minima.values()),
+        "min_entropy_generation_by_subsystem_W_per_K": minima,
     }
 
 
@@ -75,6 +113,7 @@ def mission_summary(prob, case, wall_s):
         "hx_mass_total_kg": float(prob.get_val("pre_mission.m_hx_total", units="kg")[0]),
         "hx": hx_summary(prob, case),
         **thermal_summary(prob, case),
+        **exergy_summary(prob, case),
         "nodes": int(sum(prob.get_val(f"traj.{s.name}.timeseries.time").size for s in case.segments)),
         "wall_s": wall_s,
     }
@@ -105,23 +144,37 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     prob = build_mission_problem(case, engine_builder=engine_builder, name=f"t2t_run_{case.name}")
     out_dir = prepare_out_dir(out, default=case.name)
     with ScratchFile(out_dir / "cases.sql") as scratch:
-        rec = om.SqliteRecorder(str(scratch.path))
-        prob.add_recorder(rec)
-        prob.recording_options["includes"] = ["*"]
-        prob.recording_options["record_inputs"] = False
+        add_problem_recorder(prob, scratch.path)
         prob.setup()
         initialize_mission(prob, case)
         if verbose:
             print(f"{case.name}: {len(case.segments)} phases set up in "
                   f"{time.perf_counter() - t0:.1f} s; solving", flush=True)
         prob.run_model()
-        wall = time.perf_counter() - t0
-        prob.record("final")
-        om.n2(prob, outfile=str(out_dir / "n2.html"), show_browser=False,
-              title=f"t2t-mdao: {case.name}")
-        summary = mission_summary(prob, case, wall)
-        prob.cleanup()
-    atomic_write_json(out_dir / "summary.json", summary)
-    plots = plot_mission(load_final_case(out_dir), out_dir)
+        summary = finish_run(prob, case, out_dir, time.perf_counter() - t0)
+    return write_run_files(out_dir, summary)
+
+
+def add_problem_recorder(prob, path):
+    """Record every output of the problem's final case (``prob.record('final')``)."""
+    prob.add_recorder(om.SqliteRecorder(str(path)))
+    prob.recording_options["includes"] = ["*"]
+    prob.recording_options["record_inputs"] = False
+
+
+def finish_run(prob, case, out_dir, wall):
+    """Record the ``final`` case, write the N2 and return the summary (recorder still open)."""
+    prob.record("final")
+    om.n2(prob, outfile=str(Path(out_dir) / "n2.html"), show_browser=False,
+          title=f"t2t-mdao: {case.name}")
+    summary = mission_summary(prob, case, wall)
+    prob.cleanup()
+    return summary
+
+
+def write_run_files(out_dir, summary, extra_plots=()):
+    """``summary.json``, the plots and ``report.html`` of a finished run; returns the summary."""
+    atomic_write_json(Path(out_dir) / "summary.json", summary)
+    plots = list(extra_plots) + plot_mission(load_final_case(out_dir), out_dir)
     write_report_html(out_dir, summary, plots)
     return summary

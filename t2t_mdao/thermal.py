@@ -25,12 +25,14 @@ cooling-air inlets (270-284 K) are ram-air total temperatures near 20 kft, M 0.7
 default is therefore ram air; ``cooling_air = "fan_bleed"`` restores the reference.
 """
 
-import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.bleed import BleedConditioning
-from t2t_mdao.components.aptms import AptmsGroup, aptms_path_constraints, aptms_state_info
-from t2t_mdao.components.ftms import FtmsGroup, ftms_path_constraints, ftms_state_info
+from t2t_mdao.components.aptms import (APTMS_ENTROPY_SOURCES, AptmsGroup,
+                                       aptms_path_constraints, aptms_state_info)
+from t2t_mdao.components.exergy_balance import SubsystemExergyDestruction
+from t2t_mdao.components.ftms import (FTMS_ENTROPY_SOURCES, FtmsGroup, ftms_path_constraints,
+                                      ftms_state_info)
 from t2t_mdao.components.hx_lumped import LumpedHX
 from t2t_mdao.components.hx_transient import TransientOSFHX
 from t2t_mdao.components.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
@@ -41,6 +43,14 @@ from .errors import UserInputError
 
 HX_IDS = ("1", "2", "3", "4", "5", "6")
 APTMS_HX = ("1", "2", "3")
+FTMS_HX = ("4", "5", "6")
+#: Entropy sources of each thermal subsystem besides its exchangers (promoted ODE outputs).
+SUBSYSTEM_SOURCES = {
+    "APTMS": {**APTMS_ENTROPY_SOURCES,
+              "Sgen_bleed": "HPC bleed conditioning (precooler, PRSOV) for the air cycle and IPP"},
+    "FTMS": FTMS_ENTROPY_SOURCES,
+}
+SUBSYSTEM_HX = {"APTMS": APTMS_HX, "FTMS": FTMS_HX}
 HX_MODELS = ("transient_osf", "original_lumped")
 #: How each exchanger's streams are driven (components/systems_power.PumpingPower): cooling
 #: air dumped overboard (fans make up what ram or fan pressure does not give), liquid loops
@@ -211,7 +221,8 @@ class ThermalSystem:
     def timeseries(self):
         """ODE outputs recorded in every phase's timeseries."""
         # (states are in the timeseries already)
-        names = ["T_lca_supply", "T_lca_set", "T_cockpit_set", "T_cockpit_supply",
+        names = ["Sgen_APTMS", "Xdot_des_APTMS", "Sgen_FTMS", "Xdot_des_FTMS",
+                 "T_lca_supply", "T_lca_set", "T_cockpit_set", "T_cockpit_supply",
                  "T_aca_set", "T_aca_exit", "ipp_TIT", "N_ipp_set", "W_fuel_ipp",
                  "T_fuel_feed", "T_fuel_set", "T_ptmsc_supply", "T_ftms_pao_set",
                  "W_bleed_hpc_total", "W_cooling_air", "P_demand", "P_ipp_load", "drag_systems",
@@ -308,6 +319,20 @@ class ThermalSystem:
         ode.connect("fuel_flow_engines", "W_fuel_engines")
         ode.connect("W_fuel_ipp", "fuel_flow_ipp")
         ode.connect("W_vcs_air", "W_cooling_air_other")
+
+    def add_exergy(self, ode, nn):
+        """Entropy generation and exergy destruction of the APTMS and FTMS (T2T-SPEC 8).
+
+        Each is the sum of its components' entropy generation (:data:`SUBSYSTEM_SOURCES`) and
+        its exchangers' (``hx<id>.Sgen``), times the dead-state temperature.
+        """
+        for name, sources in SUBSYSTEM_SOURCES.items():
+            terms = {**sources, **{f"Sgen_hx{i}": f"HX {i}" for i in SUBSYSTEM_HX[name]}}
+            sub = f"exergy_{name.lower()}"
+            ode.add_subsystem(sub, SubsystemExergyDestruction(num_nodes=nn, name=name, terms=terms),
+                              promotes_inputs=["T0"] + list(sources), promotes_outputs=["*"])
+            for i in SUBSYSTEM_HX[name]:
+                ode.connect(f"hx{i}.Sgen", f"{sub}.Sgen_hx{i}")
 
     # ---- initial values ------------------------------------------------------------------
     def initial_guess(self):

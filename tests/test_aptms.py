@@ -7,8 +7,9 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from thermal_standins import closed_loop
 from t2t_mdao.components.air_cycle import (CompressorMap, IPPCombustor, ShaftDynamics,
                                            Turbomachine)
-from t2t_mdao.components.aptms import (AptmsFlows, AptmsPressures, aptms_initial_guess,
-                                       aptms_path_constraints, aptms_state_info)
+from t2t_mdao.components.aptms import (APTMS_ENTROPY_SOURCES, AptmsFlows, AptmsPressures,
+                                       aptms_initial_guess, aptms_path_constraints,
+                                       aptms_state_info)
 from t2t_mdao.components.thermal_components import (AeroHeating, AirCooledMass, HeatLoad,
                                                     HxPort, LiquidReservoir, RamAir,
                                                     StreamMixer)
@@ -285,9 +286,11 @@ def test_energy_balances_close_at_every_node_off_equilibrium():
     for name, r in _balances(prob).items():
         assert np.max(np.abs(r)) < 1e-9, name
     # entropy generation of every component is positive (or zero for a reservoir in balance)
-    for s in ("Sgen_lca_load", "Sgen_lca_reservoir", "Sgen_acm_compressor",
-              "Sgen_cooling_turbine", "Sgen_ipp_combustor", "Sgen_power_turbine",
-              "Sgen_cockpit_mixer", "Sgen_cockpit", "Sgen_aca"):
+    # the exergy bookkeeping lists every entropy source of the subsystem
+    outputs = prob.model.list_outputs(prom_name=True, out_stream=None)
+    promoted = {meta["prom_name"] for _, meta in outputs if meta["prom_name"].startswith("Sgen_")}
+    assert promoted == set(APTMS_ENTROPY_SOURCES), promoted ^ set(APTMS_ENTROPY_SOURCES)
+    for s in APTMS_ENTROPY_SOURCES:
         assert np.all(prob.get_val(s) >= -1e-9), s
     # the ACA set point follows its smooth step
     sp = prob.get_val("T_aca_set")

@@ -73,3 +73,44 @@ def test_report_of_a_folder_that_is_not_a_run(tmp_path, capsys):
     rc = main(["report", str(tmp_path)])
     err = capsys.readouterr().err
     assert rc == 2 and "no summary.json" in err and len(err.strip().splitlines()) == 1
+
+
+def _fake_run(folder, fuel, exergy_total, s_cold, optimized=None):
+    import json
+
+    folder.mkdir()
+    summary = {"case": folder.name, "hx_model": "transient_osf", "fuel_total_kg": fuel,
+               "fuel_engine_kg": fuel - 80.0, "fuel_ipp_kg": 80.0,
+               "exergy_destroyed_GJ": {"total": exergy_total, "PS": 0.5 * exergy_total,
+                                       "AVS": 0.2 * exergy_total, "APTMS": 1.0, "FTMS": 0.2,
+                                       "wake_unmodelled": 0.3 * exergy_total - 1.2},
+               "hx": {"1": {"name": "Air-Air", "mass_kg": 19.0, "dP_cold_Pa": 3.0e4,
+                            "dP_hot_Pa": 1.2e4, "s_cold_mm": s_cold, "s_hot_mm": 1.1, "L_m": 0.3}}}
+    (folder / "summary.json").write_text(json.dumps(summary))
+    if optimized:
+        (folder / "optimization.json").write_text(json.dumps({"objective": optimized}))
+
+
+def test_compare_tabulates_runs_and_writes_its_files(tmp_path, capsys):
+    import json
+
+    _fake_run(tmp_path / "integrated", 11020.0, 450.0, 0.9)
+    _fake_run(tmp_path / "opt_fuel", 10990.0, 449.0, 1.4, optimized="fuel")
+    out = tmp_path / "cmp"
+    rc = main(["compare", str(tmp_path / "integrated"), str(tmp_path / "opt_fuel"),
+               "--out", str(out)])
+    text = capsys.readouterr().out
+    assert rc == 0
+    assert "integrated" in text and "opt_fuel" in text and "11020.0" in text and "10990.0" in text
+    assert "exergy destroyed PS, GJ" in text and "HX 1" in text and "1.400" in text
+    table = json.loads((out / "comparison.json").read_text())
+    assert table["runs"] == ["integrated", "opt_fuel"]
+    assert table["mission"]["objective (optimized for)"] == [None, "fuel"]
+    assert table["hx"]["1"]["dP cold, kPa"] == [30.0, 30.0]
+    assert "<table>" in (out / "comparison.html").read_text()
+
+
+def test_compare_of_a_folder_that_is_not_a_run(tmp_path, capsys):
+    rc = main(["compare", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "no summary.json" in err and len(err.strip().splitlines()) == 1

@@ -5,8 +5,9 @@ import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from thermal_standins import closed_loop
-from t2t_mdao.components.ftms import (BoostPump, FtmsFlows, FuelTank, VaporCycle,
-                                      ftms_initial_guess, ftms_path_constraints, ftms_state_info)
+from t2t_mdao.components.ftms import (FTMS_ENTROPY_SOURCES, BoostPump, FtmsFlows, FuelTank,
+                                      VaporCycle, ftms_initial_guess, ftms_path_constraints,
+                                      ftms_state_info)
 from t2t_mdao.components.thermal_equilibrium import solve_equilibrium
 from t2t_mdao.components.thermal_parameters import FtmsParameters, VcsParams
 from t2t_mdao.components.thermo import get_medium
@@ -121,9 +122,11 @@ def test_energy_balances_close_at_every_node_off_equilibrium():
     prob.run_model()
     for name, r in _balances(prob).items():
         assert np.max(np.abs(r)) < 1e-9, name
-    for s in ("Sgen_tank", "Sgen_pump", "Sgen_fuel_loads", "Sgen_hx6_mixer", "Sgen_vcs",
-              "Sgen_ptmsc", "Sgen_ftms_reservoir", "Sgen_hx5_mixer", "Sgen_bearings",
-              "Sgen_eftms_reservoir"):
+    # the exergy bookkeeping lists every entropy source of the subsystem
+    outputs = prob.model.list_outputs(prom_name=True, out_stream=None)
+    promoted = {meta["prom_name"] for _, meta in outputs if meta["prom_name"].startswith("Sgen_")}
+    assert promoted == set(FTMS_ENTROPY_SOURCES), promoted ^ set(FTMS_ENTROPY_SOURCES)
+    for s in FTMS_ENTROPY_SOURCES:
         assert np.all(prob.get_val(s) >= -1e-9), s
     _partials_ok(prob, includes=["ftms.*"])
 

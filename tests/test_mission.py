@@ -112,3 +112,42 @@ def test_run_case_writes_outputs(tmp_path):
     final = om.CaseReader(str(out / "cases.sql")).get_case("final")
     t = final.get_val("traj.seg12.timeseries.time")
     assert t[-1, 0] == pytest.approx(7700.0)
+
+
+def _series(prob, case, name, units=None):
+    return np.concatenate([prob.get_val(f"traj.{s.name}.timeseries.{name}", units=units).ravel()
+                           for s in case.segments])
+
+
+def test_exergy_destruction_of_the_propulsion_and_the_airframe(mission):
+    # mission only (no thermal systems): PS and AVS destroy most of the fuel exergy (the
+    # original's preliminary analysis: PS ~48 %, AVS ~18 %, the rest wake); the balance's
+    # parts add up to the mission integrals (round-off)
+    prob, case = mission
+    x = {k: prob.get_val(f"exergy.{k}", units="GJ")[0]
+         for k in ("X_fuel", "W_mech", "X_des_total", "X_des_PS", "X_des_AVS", "X_des_wake_unmodelled")}
+    assert abs(x["X_fuel"] - x["W_mech"] - x["X_des_total"]) < 1e-9 * x["X_fuel"]
+    assert abs(x["X_des_total"] - x["X_des_PS"] - x["X_des_AVS"] - x["X_des_wake_unmodelled"]) \
+        < 1e-9 * x["X_fuel"]
+    assert 0.35 < x["X_des_PS"] / x["X_des_total"] < 0.65
+    assert 0.10 < x["X_des_AVS"] / x["X_des_total"] < 0.35
+    assert np.all(_series(prob, case, "Sgen_PS", "W/K") > 0.0)
+    assert np.all(_series(prob, case, "Xdot_des_wake_unmodelled", "W") > 0.0)
+    assert np.all(_series(prob, case, "H_star_over_LHV") == 1.0)
+
+
+def test_fixed_dead_state_and_surrogate_fuel_exergy(mission):
+    # the options change the exergy accounting, not the flight: same fuel to round-off;
+    # surrogate H* within a few percent of the LHV (the original: within 2 %); destruction
+    # against 298.15 K = (298.15 / T_amb) x the local-ambient figure of the same entropy
+    prob, case = mission
+    alt, acase = _solved({"mission": {"dead_state": "fixed", "fuel_exergy": "surrogate"}})
+    assert abs(_fuel(alt, acase) - _fuel(prob, case)) < 1e-9 * _fuel(prob, case)
+    ratio = _series(alt, acase, "H_star_over_LHV")
+    assert np.all((ratio > 1.0) & (ratio < 1.05)), (ratio.min(), ratio.max())
+    assert np.all(_series(alt, acase, "T0", "K") == 298.15)
+    S = _series(alt, acase, "S_gen_vehicle", "W/K")
+    assert np.allclose(_series(alt, acase, "Xdot_des_total", "W"), 298.15 * S, rtol=1e-12)
+    Ta = _series(prob, case, "T_amb", "K")
+    S_local = _series(prob, case, "S_gen_vehicle", "W/K")
+    assert np.allclose(_series(prob, case, "Xdot_des_total", "W"), Ta * S_local, rtol=1e-12)

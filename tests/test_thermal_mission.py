@@ -99,6 +99,77 @@ def test_states_finite_physical_and_second_law(short_mission):
         assert np.all(prob.get_val(f"{ts}.ipp_TIT", units="K") < thermal.params.aptms.ipp.TIT_max)
 
 
+def _series(prob, case, name, units=None):
+    return np.concatenate([prob.get_val(f"traj.{seg.name}.timeseries.{name}", units=units).ravel()
+                           for seg in case.segments])
+
+
+def test_every_subsystem_generates_entropy_at_every_node(short_mission):
+    # second law, no tolerance: PS, AVS, APTMS, FTMS and the wake (total from the Riggins
+    # balance minus the modelled subsystems)
+    prob, case = short_mission
+    T0 = _series(prob, case, "T0", "K")
+    for name in ("Sgen_PS", "Sgen_APTMS", "Sgen_FTMS"):
+        assert np.all(_series(prob, case, name, "W/K") > 0.0), name
+    for name in ("Xdot_des_AVS", "Xdot_des_wake_unmodelled"):
+        assert np.all(_series(prob, case, name, "W") / T0 > 0.0), name
+
+
+def test_vehicle_exergy_balance_closes_over_the_mission(short_mission):
+    # fuel exergy in (from the collocated fuel states) = mechanical work (the change of the
+    # vehicle's potential energy, less what the burnt fuel carried away) + the total
+    # destruction (subsystems + wake, mission integrals): 0.1 % of the fuel exergy
+    prob, case = short_mission
+    first, last = (f"traj.{s.name}.timeseries" for s in (case.segments[0], case.segments[-1]))
+    burnt = sum(prob.get_val(f"{last}.fuel_used_{c}", units="kg")[-1, 0] for c in ("engine", "ipp"))
+    H = prob.get_val(f"{first}.H_star", units="J/kg")[0, 0]
+    gj = {k: prob.get_val(f"exergy.{k}", units="J")[0]
+          for k in ("X_fuel", "W_mech", "X_des_PS", "X_des_AVS", "X_des_APTMS", "X_des_FTMS",
+                    "X_des_wake_unmodelled")}
+    e0, e1 = (prob.get_val(f"{ts}.mass", units="kg")[k, 0] * 9.80665
+              * prob.get_val(f"{ts}.h", units="m")[k, 0] for ts, k in ((first, 0), (last, -1)))
+    kinetic = gj["X_fuel"] - H * burnt  # the burnt fuel's kinetic energy, ~0.1 % of the fuel's
+    assert 0.0 < kinetic < 3e-3 * gj["X_fuel"]
+    carried = gj["W_mech"] - (e1 - e0)  # = int(mdot_f g h dt) > 0 (fuel burnt aloft)
+    assert 0.0 < carried < gj["W_mech"]
+    destroyed = sum(v for k, v in gj.items() if k.startswith("X_des"))
+    lhs = H * burnt + kinetic
+    assert abs(lhs - (e1 - e0 + carried + destroyed)) < 1e-3 * lhs
+    assert abs(destroyed - prob.get_val("exergy.X_des_total", units="J")[0]) < 1e-9 * lhs
+    # the modelled subsystems: PS and AVS dominate, APTMS + FTMS are a few percent at most
+    total = prob.get_val("exergy.X_des_total", units="J")[0]
+    assert gj["X_des_PS"] + gj["X_des_AVS"] > 0.5 * total
+    assert 0.0 < gj["X_des_APTMS"] + gj["X_des_FTMS"] < 0.05 * total
+
+
+def test_exchanger_entropy_generation_equals_its_flow_entropy_change(short_mission):
+    # at steady state (quasi-steady exchangers) an exchanger's entropy generation is the
+    # entropy its two streams carry out minus in: s(T_out, P_in - dP) - s(T_in, P_in) from the
+    # fluid property functions (liquids: + v dP / T), independent of the exchanger's own
+    # cell-by-cell sign-definite forms; 1e-3 of the flow entropy change (the transient
+    # model's axial discretization and its mean-density pressure term)
+    from t2t_mdao.components.fluids import get_fluid
+
+    prob, case = short_mission
+    for seg in case.segments:
+        ode = f"traj.phases.{seg.name}.rhs_disc"
+        for i in HX_IDS:
+            T_in, T_out = (prob.get_val(f"{ode}.hx{i}.{n}", units="K") for n in ("T_in", "T_out"))
+            P_in = prob.get_val(f"{ode}.hx{i}.P_in", units="Pa")
+            dP = prob.get_val(f"{ode}.hx{i}.dP", units="Pa")
+            mdot = prob.get_val(f"{ode}.hx{i}.mdot", units="kg/s")
+            flow = 0.0
+            for x, name in enumerate(prob.thermal.fluids[i]):
+                f = get_fluid(name)
+                ds = f.entropy(T_out[:, x], P_in[:, x] - dP[:, x])[0] - f.entropy(T_in[:, x], P_in[:, x])[0]
+                if not f.is_gas:
+                    ds = ds + dP[:, x] / (f.rho(0.5 * (T_in[:, x] + T_out[:, x]))[0]
+                                          * 0.5 * (T_in[:, x] + T_out[:, x]))
+                flow = flow + mdot[:, x] * ds
+            sgen = prob.get_val(f"{ode}.hx{i}.Sgen", units="W/K")
+            assert np.max(np.abs(sgen - flow)) < 1e-3 * np.max(np.abs(flow)), (seg.name, i)
+
+
 def test_ipp_fuel_counts_in_the_mission_fuel(short_mission):
     prob, case = short_mission
     final = f"traj.{case.segments[-1].name}.timeseries"
@@ -122,8 +193,13 @@ def test_run_writes_thermal_summary_and_plots(tmp_path):
     assert summary["ipp_max_speed_rpm"] < summary["ipp_speed_limit_rpm"]
     assert summary["min_entropy_generation_W_per_K"] > 0.0
     assert abs(summary["fuel_total_kg"] - summary["fuel_engine_kg"] - summary["fuel_ipp_kg"]) < 1e-9
+    x = on_disk["exergy_destroyed_GJ"]
+    assert set(x) == {"total", "PS", "AVS", "APTMS", "FTMS", "wake_unmodelled"}
+    assert abs(x["total"] - sum(v for k, v in x.items() if k != "total")) < 1e-9 * x["total"]
+    assert on_disk["exergy_GJ"]["fuel_in"] > x["total"] > 0.0
     for png in ("ipp_speed", "ipp_tit", "aptms_temperatures", "fuel_temperature", "hx_duty",
-                "hx_outlet_cold", "hx_outlet_hot", "fuel_used", "fuel_flow"):
+                "hx_outlet_cold", "hx_outlet_hot", "fuel_used", "fuel_flow",
+                "exergy_destruction_rate", "exergy_cumulative", "exergy_dead_state"):
         assert (out / f"{png}.png").stat().st_size > 1000, png
 
 
@@ -176,7 +252,7 @@ def test_total_derivatives_wrt_the_18_hx_variables(tmp_path):
                            mission={"segment_length_s": 100.0})
     prob, case = _solve(data)
     final = f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine"
-    of = [final, "limits.T_fuel_feed.max"]
+    of = [final, "limits.T_fuel_feed.max", "exergy.X_des_total"]
     wrt = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]
     assert sum(prob.get_val(w).size for w in wrt) == 18
     # a 1e-3 relative central step: the FTMS exchangers move the fuel by ~1e-10 of itself

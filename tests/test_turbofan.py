@@ -138,6 +138,9 @@ def test_totals_scale_with_engine_count():
     np.testing.assert_allclose(prob["fuel_flow_total"], 3 * prob["fuel_flow"], rtol=1e-14)
     np.testing.assert_allclose(prob["thrust_total"], 3 * prob["thrust"], rtol=1e-14)
     np.testing.assert_allclose(prob["oil_heat_total"], 3 * prob["oil_heat"], rtol=1e-14)
+    np.testing.assert_allclose(prob["S_gen_installed"], 3 * prob["S_gen_total"], rtol=1e-14)
+    np.testing.assert_allclose(prob["exhaust_exergy_installed"], 3 * prob["exhaust_exergy"],
+                               rtol=1e-14)
 
 
 # ------------------------------------------------------------------------------------------

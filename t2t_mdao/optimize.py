@@ -1,0 +1,433 @@
+"""Mission-integrated design optimization of the six exchangers (``t2t optimize``, T2T-SPEC 9).
+
+Design variables: ``s_cold``, ``s_hot`` and ``L`` of each exchanger (18 values, the
+``pre_mission.design`` outputs; the other fin dimensions stay at their per-HX optimum).
+Objective: the mission fuel (engines + IPP, kg) or the total vehicle exergy destroyed (GJ,
+the Riggins balance of :mod:`t2t_mdao.components.exergy_balance`). Constraints: both
+pressure drops of every exchanger in ``[dP_min, dP_max]`` and every mission limit of the
+thermal systems (fuel temperatures, IPP TIT and speed) through their smooth mission maxima
+(``limits.<name>.max``, a KS aggregate of every node of every phase: conservative by at most
+~0.3 K / 1 K / 100 rpm). Derivatives are analytic (adjoint) through the whole transient
+mission.
+
+Driver (:mod:`t2t_mdao.drivers`): ``om.pyOptSparseDriver`` with SNOPT or IPOPT when
+pyOptSparse has them (they back off from failed evaluations themselves), otherwise
+:class:`~t2t_mdao.drivers.BackOffScipyDriver`, OpenMDAO's SLSQP driver taught to back off
+from a failed model evaluation (a phase's Newton solve that does not converge, an exchanger
+that cannot be sized): the model returns to its last converged state and the optimizer sees
+a penalized objective there, so its line search shortens the step.
+"""
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import openmdao.api as om
+
+from .casefile import Field, validate
+from .drivers import make_optimizer_driver, pyoptsparse_optimizer
+from .errors import UserInputError
+from .mission_case import MissionCase, load_mission_case
+from .output import ScratchFile, atomic_write_json, prepare_out_dir
+from .premission import HX_DESIGN_VARIABLES
+from .problems import MISSION_LIMITS, build_mission_problem, initialize_mission
+from .run import add_problem_recorder, finish_run, write_run_files
+from .thermal import HX_IDS
+
+OBJECTIVES = ("fuel", "exergy")
+#: Default bounds of each objective (T2T-SPEC 9): fin channel width s (mm), core length L (m).
+DEFAULT_BOUNDS = {"fuel": {"s": (0.83, 2.08), "L": (0.05, 2.5)},
+                  "exergy": {"s": (0.83, 1.0), "L": (0.05, 1.5)}}
+#: Objective outputs: (problem output, units, description).
+OBJECTIVE_OUTPUTS = {"fuel": ("mission_fuel.fuel_total", "kg", "mission fuel, engines + IPP"),
+                     "exergy": ("exergy.X_des_total", "GJ", "total vehicle exergy destroyed")}
+#: Objective scaling (the optimizer sees ~1): the mission's order of magnitude.
+OBJECTIVE_REF = {"fuel": 1.0e4, "exergy": 500.0}
+
+#: Case-file schema of the ``[optimize]`` section.
+OPTIMIZE_SCHEMA = {
+    "objective": Field(str, "fuel", choices=OBJECTIVES, doc="what to minimize"),
+    "start": Field(str, "individual", choices=("individual", "center"),
+                   doc="start point: the individually optimized exchangers (hx.sizes; re-sized "
+                       "inside the bounds where they lie outside) or every s at the centre of "
+                       "its bounds with the longest L at 90 % of the pressure-drop limit"),
+    "optimizer": Field(str, "auto", choices=("auto", "SLSQP", "IPOPT", "SNOPT"),
+                       doc="auto: SNOPT or IPOPT when pyOptSparse has them, else SciPy SLSQP "
+                           "(with back-off); IPOPT/SNOPT need pyOptSparse"),
+    "maxiter": Field(int, 50, lo=1, hi=1000, doc="optimizer iterations"),
+    "tol": Field(float, 1e-6, lo=1e-12, hi=1e-2,
+                 doc="optimizer tolerance on the scaled objective (1e4 kg of fuel, 500 GJ)"),
+    "s_bounds_mm": Field(list, [], item=float,
+                         doc="[lower, upper] of every s, mm; [] = the objective's default"),
+    "L_bounds_m": Field(list, [], item=float,
+                        doc="[lower, upper] of every L, m; [] = the objective's default"),
+    "dP_min_Pa": Field(float, 1.0, lo=0.0, doc="lower bound of every pressure drop, Pa"),
+    "dP_max_Pa": Field(float, 3.0e4, lo=1.0, hi=1e6, doc="upper bound of every pressure drop, Pa"),
+    "max_failures": Field(int, 10, lo=0, hi=1000,
+                          doc="failed model evaluations the optimizer backs off from before it "
+                              "stops"),
+    "penalty": Field(float, 0.1, lo=1e-6, hi=1e6, lo_open=False,
+                     doc="relative objective penalty of a failed evaluation (back-off)"),
+}
+
+
+def optimize_settings(case, **overrides):
+    """The validated ``[optimize]`` section of a case with command-line overrides applied.
+
+    Bounds left empty take the objective's defaults; returns a dict with ``bounds``
+    ``{"s": (lo, hi) mm, "L": (lo, hi) m}`` added.
+    """
+    where = f"{case.path}: " if case.path is not None else "case: "
+    raw = dict(case.data.get("optimize", {}))
+    raw.update({k: v for k, v in overrides.items() if v is not None})
+    opt = validate(OPTIMIZE_SCHEMA, raw, prefix="optimize.", where=where)
+    bounds = {}
+    for var, field, units in (("s", "s_bounds_mm", "mm"), ("L", "L_bounds_m", "m")):
+        vals = opt[field] or list(DEFAULT_BOUNDS[opt["objective"]][var])
+        if len(vals) != 2 or not 0.0 < vals[0] < vals[1]:
+            raise UserInputError(f"{where}optimize.{field} = {vals} is not allowed; expected "
+                                 f"[lower, upper] with 0 < lower < upper ({units})")
+        bounds[var] = tuple(vals)
+    if not opt["dP_min_Pa"] < opt["dP_max_Pa"]:
+        raise UserInputError(f"{where}optimize.dP_min_Pa = {opt['dP_min_Pa']} must be below "
+                             f"optimize.dP_max_Pa = {opt['dP_max_Pa']}")
+    if not case.data["thermal"]["enabled"]:
+        raise UserInputError(f"{where}thermal.enabled = false; allowed: true (the exchangers "
+                             f"are designed for the thermal mission)")
+    opt["bounds"] = bounds
+    return opt
+
+
+def make_driver(opt):
+    """The optimization driver of the settings (pyOptSparse or the back-off SciPy SLSQP)."""
+    name = None if opt["optimizer"] == "auto" else opt["optimizer"]
+    if name in ("IPOPT", "SNOPT") and pyoptsparse_optimizer() is None:
+        raise UserInputError(f"optimize.optimizer = {name!r} needs pyOptSparse with {name}, "
+                             f"which is not installed; allowed: 'auto' or 'SLSQP'")
+    return make_optimizer_driver(maxiter=opt["maxiter"], tol=opt["tol"], optimizer=name,
+                                 back_off={"max_failures": opt["max_failures"],
+                                           "penalty": opt["penalty"]})
+
+
+def constraint_bounds(prob, opt):
+    """Every constraint of the optimization: ``{output: (lower, upper, units)}``."""
+    cons = {}
+    for i in HX_IDS:
+        cons[f"pre_mission.hx{i}.dP"] = (opt["dP_min_Pa"], opt["dP_max_Pa"], "Pa")
+    for name, (lo, hi, units) in prob.thermal.path_limits().items():
+        if name in MISSION_LIMITS:
+            cons[f"limits.{name}.max"] = (lo, hi, units)
+    return cons
+
+
+def build_optimization_problem(case, opt=None):
+    """An unconfigured mission problem with the 18 design variables, constraints and objective.
+
+    No driver (see :func:`make_driver`), not set up. ``opt`` is the result of
+    :func:`optimize_settings` (the case's ``[optimize]`` section by default).
+    """
+    if not isinstance(case, MissionCase):
+        case = load_mission_case(case)
+    opt = opt or optimize_settings(case)
+    prob = build_mission_problem(case, name=f"t2t_optimize_{opt['objective']}_{case.name}")
+    final = f"traj.{case.segments[-1].name}.timeseries"
+    prob.model.add_subsystem("mission_fuel", om.ExecComp(
+        "fuel_total = fuel_engine + fuel_ipp",
+        fuel_total={"units": "kg", "desc": "mission fuel, engines + IPP"},
+        fuel_engine={"units": "kg", "desc": "engine fuel at the end of the mission"},
+        fuel_ipp={"units": "kg", "desc": "IPP fuel at the end of the mission"}))
+    for part in ("engine", "ipp"):
+        prob.model.connect(f"{final}.fuel_used_{part}", f"mission_fuel.fuel_{part}",
+                           src_indices=[-1], flat_src_indices=True)
+    for i in HX_IDS:
+        for var, units in HX_DESIGN_VARIABLES.items():
+            lo, hi = opt["bounds"][var]
+            prob.model.add_design_var(f"pre_mission.design.hx{i}_{var}", lower=lo, upper=hi,
+                                      units=units)
+    for name, (lo, hi, units) in constraint_bounds(prob, opt).items():
+        ref = hi if hi else 1.0
+        prob.model.add_constraint(name, lower=lo, upper=hi, units=units, ref=ref)
+    obj, units, _ = OBJECTIVE_OUTPUTS[opt["objective"]]
+    prob.model.add_objective(obj, units=units, ref=OBJECTIVE_REF[opt["objective"]])
+    prob.opt = opt
+    return prob
+
+
+def design_values(prob):
+    """The 18 design variables by HX id: s_cold_mm, s_hot_mm, L_m."""
+    out = {}
+    for i in HX_IDS:
+        s = prob.get_val(f"pre_mission.design.hx{i}_s", units="mm")
+        out[i] = {"s_cold_mm": float(s[0]), "s_hot_mm": float(s[1]),
+                  "L_m": float(prob.get_val(f"pre_mission.design.hx{i}_L", units="m")[0])}
+    return out
+
+
+def center_start(case, opt):
+    """A second start: every ``s`` at the centre of its bounds, every ``L`` the longest core
+    (up to the centre of its bounds) whose pressure drops stay at 90 % of the limit.
+
+    (The centre of the length bounds itself is no start: at a fixed duty the drops grow
+    roughly as L^5, to 10^4-10^7 times the limit there, where the mission cannot be flown.)
+    Returns ``{id: {"s": (2,) mm, "L": m}}``.
+    """
+    from .problems import hx_inputs
+    from .premission import HXDesignBank
+
+    points, settings, designs = hx_inputs(case)
+    (s_lo, s_hi), (L_lo, L_hi) = opt["bounds"]["s"], opt["bounds"]["L"]
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("bank", HXDesignBank(points=points, designs=designs,
+                                                  settings=settings))
+    prob.setup()
+    start = {}
+    for i in HX_IDS:
+        s_i = 0.5 * (s_lo + s_hi) * np.ones(2)
+        prob.set_val(f"bank.design.hx{i}_s", s_i, units="mm")
+        L_i = _feasible_length(prob, i, 0.5 * (L_lo + L_hi), (L_lo, L_hi),
+                               0.9 * opt["dP_max_Pa"])
+        start[i] = {"s": s_i, "L": L_i}
+    return start
+
+
+def individual_start(case, opt):
+    """The individually optimized designs, re-sized inside the optimization's bounds.
+
+    A per-HX optimum outside the bounds (the exergy problem's are tighter than the sizing
+    study's) is not a start: clipped to the bounds its pressure drops can exceed the limit
+    many times over. Those exchangers are sized again for minimum mass over their ``s`` and
+    ``L`` within the bounds, with the pressure-drop limits (the per-HX study restricted to
+    the mission's design variables; milliseconds per exchanger). Returns
+    ``{id: {"s": (2,) mm, "L": m}}`` and the ids that were re-sized.
+    """
+    from .problems import hx_inputs
+    from .premission import HXDesignBank
+
+    points, settings, designs = hx_inputs(case)
+    (s_lo, s_hi), (L_lo, L_hi) = opt["bounds"]["s"], opt["bounds"]["L"]
+    start = {i: {"s": np.array(d["s"], dtype=float), "L": float(d["L"])} for i, d in designs.items()}
+    outside = [i for i, d in start.items()
+               if np.any(d["s"] < s_lo) or np.any(d["s"] > s_hi) or not L_lo <= d["L"] <= L_hi]
+    if not outside:
+        return start, outside
+    # one problem for all of them: the bank is separable, its total mass the objective
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("bank", HXDesignBank(points=points, designs=designs,
+                                                  settings=settings))
+    for i in outside:
+        prob.model.add_design_var(f"bank.design.hx{i}_s", lower=s_lo, upper=s_hi, units="mm")
+        prob.model.add_design_var(f"bank.design.hx{i}_L", lower=L_lo, upper=L_hi, units="m")
+        prob.model.add_constraint(f"bank.hx{i}.dP", lower=opt["dP_min_Pa"],
+                                  upper=opt["dP_max_Pa"], ref=opt["dP_max_Pa"], units="Pa")
+    prob.model.add_objective("bank.m_hx_total", units="kg", ref=10.0)
+    prob.driver = make_optimizer_driver(maxiter=200, tol=1e-9, optimizer="SLSQP")
+    prob.setup()
+    feasible = {}
+    for i in outside:
+        s_i = np.clip(start[i]["s"], s_lo, s_hi)
+        prob.set_val(f"bank.design.hx{i}_s", s_i, units="mm")
+        L_i = _feasible_length(prob, i, np.clip(start[i]["L"], L_lo, L_hi), (L_lo, L_hi),
+                               0.9 * opt["dP_max_Pa"])
+        prob.set_val(f"bank.design.hx{i}_L", L_i, units="m")
+        feasible[i] = (s_i, L_i)
+    try:
+        prob.run_driver()
+        prob.run_model()
+        ok = all(np.all(prob.get_val(f"bank.hx{i}.dP", units="Pa") <= opt["dP_max_Pa"] * (1 + 1e-6))
+                 for i in outside)
+    except om.AnalysisError:
+        ok = False
+    if not ok:
+        # SLSQP may stall on the steep pressure drops: the feasible lengths are the start
+        for i, (s_i, L_i) in feasible.items():
+            prob.set_val(f"bank.design.hx{i}_s", s_i, units="mm")
+            prob.set_val(f"bank.design.hx{i}_L", L_i, units="m")
+        prob.run_model()
+    bad = [i for i in outside
+           if np.any(prob.get_val(f"bank.hx{i}.dP", units="Pa") > opt["dP_max_Pa"] * (1 + 1e-6))]
+    if bad:
+        i = bad[0]
+        prob.set_val(f"bank.design.hx{i}_s", [s_hi, s_hi], units="mm")
+        prob.set_val(f"bank.design.hx{i}_L", L_lo, units="m")
+        prob.run_model()
+        least = float(np.max(prob.get_val(f"bank.hx{i}.dP", units="Pa")))
+        raise UserInputError(
+            f"optimize: HX {i} exceeds optimize.dP_max_Pa = {opt['dP_max_Pa']:g} everywhere "
+            f"inside the bounds (its smallest drop, at s = {s_hi} mm and L = {L_lo} m, is "
+            f"{least:.4g} Pa); allowed: bounds with a feasible design (widen "
+            f"optimize.s_bounds_mm or optimize.L_bounds_m)")
+    for i in outside:
+        start[i] = {"s": prob.get_val(f"bank.design.hx{i}_s", units="mm").copy(),
+                    "L": float(prob.get_val(f"bank.design.hx{i}_L", units="m")[0])}
+    return start, outside
+
+
+def _feasible_length(prob, i, L, bounds, dP_target):
+    """A core length of HX ``i`` (at its set ``s``) whose larger pressure drop is at most
+    ``dP_target``: ``L`` if it is, else the root found by bisection in ``ln L`` (the drop
+    rises steeply and monotonically with the length at a fixed duty)."""
+    def excess(length):
+        prob.set_val(f"bank.design.hx{i}_L", length, units="m")
+        prob.run_model()
+        return float(np.max(prob.get_val(f"bank.hx{i}.dP", units="Pa"))) - dP_target
+
+    if excess(L) <= 0.0 or excess(bounds[0]) > 0.0:
+        return L if excess(L) <= 0.0 else bounds[0]
+    lo, hi = np.log(bounds[0]), np.log(L)
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if excess(np.exp(mid)) <= 0.0 else (lo, mid)
+    return float(np.exp(lo))
+
+
+def _set_start(prob, start):
+    for i, d in start.items():
+        prob.set_val(f"pre_mission.design.hx{i}_s", d["s"], units="mm")
+        prob.set_val(f"pre_mission.design.hx{i}_L", d["L"], units="m")
+
+
+def max_violation(values, cons):
+    """Largest constraint violation, relative to each bound (0 when feasible)."""
+    worst = 0.0
+    for name, (lo, hi, _) in cons.items():
+        v = np.asarray(values[name], dtype=float)
+        for bound, sign in ((lo, -1.0), (hi, 1.0)):
+            if bound is None:
+                continue
+            scale = max(abs(bound), 1.0)
+            worst = max(worst, float(np.max(sign * (v - bound) / scale)))
+    return max(worst, 0.0)
+
+
+def _constraint_values(prob, cons):
+    return {name: prob.get_val(name, units=units) for name, (_, _, units) in cons.items()}
+
+
+def convergence_history(driver_sql, objective, cons):
+    """Objective and max constraint violation of every recorded driver evaluation."""
+    reader = om.CaseReader(str(driver_sql))
+    obj_name, units, _ = OBJECTIVE_OUTPUTS[objective]
+    f, viol = [], []
+    for cid in reader.list_cases("driver", recurse=False, out_stream=None):
+        c = reader.get_case(cid)
+        f.append(float(c.get_val(obj_name, units=units)[0]))
+        viol.append(max_violation({n: c.get_val(n, units=u) for n, (_, _, u) in cons.items()},
+                                  cons))
+    return np.array(f), np.array(viol)
+
+
+def plot_convergence(driver_sql, objective, cons, out_dir):
+    """``convergence.png``: objective and max constraint violation per model evaluation."""
+    from .reports import plt  # pyplot on the Agg backend
+
+    f, viol = convergence_history(driver_sql, objective, cons)
+    _, units, desc = OBJECTIVE_OUTPUTS[objective]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    k = np.arange(len(f))
+    a1.plot(k, f, "o-", ms=3)
+    a1.set_ylabel(f"{desc}, {units}")
+    a1.set_title(f"Mission-integrated optimization ({objective})")
+    a2.semilogy(k, np.maximum(viol, 1e-12), "o-", ms=3, color="C3")
+    a2.set_ylabel("max constraint violation\n(relative to the bound)")
+    a2.set_xlabel("model evaluation")
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(Path(out_dir) / "convergence.png", dpi=110)
+    plt.close(fig)
+    return "convergence.png"
+
+
+def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verbose=False):
+    """Mission-integrated optimization of the exchangers of a case (``t2t optimize``).
+
+    Parameters
+    ----------
+    case : path-like, dict or MissionCase
+        A thermal mission case; its ``[optimize]`` section sets the defaults.
+    objective : {'fuel', 'exergy'}, optional
+    out : path-like, optional
+        Output folder (``reports/optimize_<objective>/`` by default).
+    start : {'individual', 'center'}, optional
+    maxiter : int, optional
+    verbose : bool
+
+    Returns
+    -------
+    dict
+        The content of ``optimization.json``; the run's ``summary.json`` at the optimum,
+        the problem and driver recorders, plots and ``report.html`` are written too.
+    """
+    t0 = time.perf_counter()
+    if not isinstance(case, MissionCase):
+        case = load_mission_case(case)
+    opt = optimize_settings(case, objective=objective, start=start, maxiter=maxiter)
+    prob = build_optimization_problem(case, opt)
+    prob.driver = make_driver(opt)
+    obj_name, obj_units, _ = OBJECTIVE_OUTPUTS[opt["objective"]]
+    out_dir = prepare_out_dir(out, default=f"optimize_{opt['objective']}")
+    with ScratchFile(out_dir / "cases.sql") as scratch, \
+            ScratchFile(out_dir / "driver_cases.sql") as driver_sql:
+        add_problem_recorder(prob, scratch.path)
+        prob.driver.add_recorder(om.SqliteRecorder(str(driver_sql.path)))
+        for key in ("record_desvars", "record_objectives", "record_constraints"):
+            prob.driver.recording_options[key] = True
+        prob.setup(mode="rev")
+        if opt["start"] == "center":
+            start_designs, resized = center_start(case, opt), []
+        else:
+            start_designs, resized = individual_start(case, opt)
+        _set_start(prob, start_designs)
+        initialize_mission(prob, case)
+        prob.run_model()
+        initial = float(prob.get_val(obj_name, units=obj_units)[0])
+        start_design = design_values(prob)
+        if verbose:
+            print(f"{case.name}: start {opt['start']}, {opt['objective']} = {initial:.6g} "
+                  f"{obj_units} ({time.perf_counter() - t0:.1f} s); optimizing", flush=True)
+        message = ""
+        try:
+            prob.run_driver()
+            res = getattr(prob.driver, "_scipy_optimize_result", None)
+            message = str(getattr(res, "message", "")) if res is not None else ""
+        except om.AnalysisError as exc:
+            message = f"stopped: the model could not be evaluated ({exc})"
+            if hasattr(prob.driver, "restore_last_good"):
+                prob.driver.restore_last_good()
+        cons = constraint_bounds(prob, opt)
+        # the summary is that of the optimizer's final design, solved once more
+        prob.run_model()
+        final = float(prob.get_val(obj_name, units=obj_units)[0])
+        violation = max_violation(_constraint_values(prob, cons), cons)
+        result = prob.driver.result
+        res = getattr(prob.driver, "_scipy_optimize_result", None)
+        iterations = int(getattr(res, "nit", result.iter_count)) if res is not None \
+            else int(result.iter_count)
+        success = bool(result.success) and violation <= 1e-6 and not message.startswith("stopped")
+        wall = time.perf_counter() - t0
+        summary = finish_run(prob, case, out_dir, wall)
+    optimization = {
+        "objective": opt["objective"], "objective_units": obj_units,
+        "initial": initial, "final": final,
+        "improvement_percent": 100.0 * (initial - final) / initial,
+        "start": opt["start"], "start_design": start_design,
+        "start_resized_hx": resized, "design": design_values(prob),
+        "bounds": {"s_mm": list(opt["bounds"]["s"]), "L_m": list(opt["bounds"]["L"])},
+        "iterations": iterations, "model_evaluations": int(result.model_evals),
+        "gradient_evaluations": int(result.deriv_evals),
+        "failed_evaluations": int(getattr(prob.driver, "failed_evaluations", 0)),
+        "success": success, "message": message, "max_constraint_violation": violation,
+        "driver": type(prob.driver).__name__,
+        "optimizer": prob.driver.options["optimizer"],
+        "wall_s": wall,
+    }
+    atomic_write_json(out_dir / "optimization.json", optimization)
+    plots = [plot_convergence(out_dir / "driver_cases.sql", opt["objective"], cons, out_dir)]
+    write_run_files(out_dir, summary, extra_plots=plots)
+    return optimization
+
+
+def load_optimization(run_dir):
+    """The ``optimization.json`` of a ``t2t optimize`` folder."""
+    return json.loads((Path(run_dir) / "optimization.json").read_text())

@@ -1,0 +1,212 @@
+"""`t2t optimize`: settings, the back-off driver, a shortened end-to-end optimization.
+
+The default run optimizes the first three mission segments for two SLSQP iterations (the
+machinery end to end: design variables, adjoint totals, constraints, recorders, outputs);
+the full 12-segment optimizations of both objectives, their second start points and the
+finite-difference check of the optimization's totals are ``slow``.
+"""
+
+import json
+
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from t2t_mdao.cli import main
+from t2t_mdao.data import cases_dir
+from t2t_mdao.errors import UserInputError
+from t2t_mdao.mission_case import load_mission_case
+from t2t_mdao.drivers import BackOffScipyDriver, pyoptsparse_optimizer
+from t2t_mdao.optimize import (DEFAULT_BOUNDS, build_optimization_problem, make_driver,
+                               optimize_case, optimize_settings)
+from t2t_mdao.problems import initialize_mission
+from t2t_mdao.thermal import HX_IDS
+from test_thermal_mission import short_case_data
+
+
+class FlakyParaboloid(om.ExplicitComponent):
+    """``f = (x - 3)^2 + (y + 4)^2`` that fails (AnalysisError) on chosen evaluations."""
+
+    def initialize(self):
+        self.options.declare("fail_on", default=(), desc="evaluation numbers that fail")
+
+    def setup(self):
+        self.add_input("x", 0.0, desc="first variable")
+        self.add_input("y", 0.0, desc="second variable")
+        self.add_output("f", 0.0, desc="objective")
+        self.add_output("g", 0.0, desc="constraint x + y")
+        self.declare_partials("*", "*")
+        self.count = 0
+
+    def compute(self, inputs, outputs):
+        self.count += 1
+        if self.count in self.options["fail_on"]:
+            raise om.AnalysisError(f"evaluation {self.count} fails")
+        x, y = inputs["x"], inputs["y"]
+        outputs["f"] = (x - 3.0) ** 2 + (y + 4.0) ** 2
+        outputs["g"] = x + y
+
+    def compute_partials(self, inputs, partials):
+        partials["f", "x"] = 2.0 * (inputs["x"] - 3.0)
+        partials["f", "y"] = 2.0 * (inputs["y"] + 4.0)
+        partials["g", "x"] = 1.0
+        partials["g", "y"] = 1.0
+
+
+def _toy(fail_on, max_failures=10):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("p", FlakyParaboloid(fail_on=fail_on), promotes=["*"])
+    prob.model.add_design_var("x", lower=-10.0, upper=10.0)
+    prob.model.add_design_var("y", lower=-10.0, upper=10.0)
+    prob.model.add_objective("f")
+    prob.model.add_constraint("g", upper=-2.0)  # active: optimum x = 2.5, y = -4.5
+    prob.driver = BackOffScipyDriver(optimizer="SLSQP", tol=1e-10, disp=False,
+                                     max_failures=max_failures)
+    prob.setup()
+    prob.set_val("x", 0.0)
+    prob.set_val("y", 0.0)
+    return prob
+
+
+def test_back_off_driver_recovers_from_failed_evaluations():
+    # evaluations 2 and 3 (the first line-search trials) fail: the driver restores the last
+    # converged point, penalizes, and SLSQP still reaches the constrained optimum
+    clean = _toy(())
+    clean.run_driver()
+    prob = _toy((2, 3))
+    prob.run_driver()
+    assert prob.driver.failed_evaluations == 2
+    assert prob.driver.result.success
+    for name, exact in (("x", 2.5), ("y", -4.5)):
+        assert abs(prob.get_val(name)[0] - exact) < 1e-6
+        assert abs(clean.get_val(name)[0] - exact) < 1e-6
+
+
+def test_back_off_driver_stops_after_max_failures():
+    prob = _toy((2, 3), max_failures=1)
+    with pytest.raises(om.AnalysisError, match="evaluation 3 fails"):
+        prob.run_driver()
+    # the last converged evaluation (the start) can be restored for a readable end state
+    assert prob.driver.restore_last_good()
+    assert prob.get_val("x")[0] == 0.0 and prob.get_val("f")[0] == 25.0
+
+
+def _short(tmp_path, **optimize):
+    return short_case_data(tmp_path, mission={"segment_length_s": 100.0}, optimize=optimize)
+
+
+def test_settings_defaults_and_validation(tmp_path):
+    data = _short(tmp_path)
+    case = load_mission_case(data)
+    for objective in ("fuel", "exergy"):
+        opt = optimize_settings(case, objective=objective)
+        assert opt["bounds"] == DEFAULT_BOUNDS[objective]
+    assert optimize_settings(case, maxiter=3)["maxiter"] == 3
+    for bad, fragment in (({"s_bounds_mm": [1.0]}, "optimize.s_bounds_mm"),
+                          ({"L_bounds_m": [2.0, 1.0]}, "optimize.L_bounds_m"),
+                          ({"objective": "mass"}, "optimize.objective"),
+                          ({"dP_min_Pa": 5e4}, "optimize.dP_min_Pa"),
+                          ({"optimizer": "COBYLA"}, "optimize.optimizer")):
+        with pytest.raises(UserInputError, match=fragment):
+            optimize_settings(load_mission_case(_short(tmp_path, **bad)))
+    # SciPy SLSQP with back-off unless pyOptSparse is there; IPOPT needs pyOptSparse
+    driver = make_driver(optimize_settings(case))
+    if pyoptsparse_optimizer() is None:
+        assert isinstance(driver, BackOffScipyDriver)
+        with pytest.raises(UserInputError, match="optimize.optimizer = 'IPOPT'"):
+            make_driver(optimize_settings(case, optimizer="IPOPT"))
+    mission_only = load_mission_case(cases_dir() / "mission.toml")
+    with pytest.raises(UserInputError, match="thermal.enabled"):
+        optimize_settings(mission_only)
+
+
+def test_cli_bad_optimize_field_is_one_line_exit_2(tmp_path, capsys):
+    text = (cases_dir() / "optimize_fuel.toml").read_text().replace('objective = "fuel"',
+                                                                   'objective = "weight"')
+    case = cases_dir() / "optimize_fuel.toml"
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace('"data/', f'"{case.parent}/data/').replace(
+        '"hx_sizing.toml"', f'"{case.parent}/hx_sizing.toml"'))
+    out = tmp_path / "out"
+    rc = main(["optimize", str(bad), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.strip().splitlines()) == 1, err
+    assert "optimize.objective" in err and "'fuel', 'exergy'" in err
+    assert not out.exists()
+
+
+def test_optimization_problem_has_18_variables_and_every_constraint(tmp_path):
+    prob = build_optimization_problem(load_mission_case(_short(tmp_path)))
+    prob.setup()
+    prob.final_setup()
+    dvs = prob.model.get_design_vars()
+    assert sum(meta["size"] for meta in dvs.values()) == 18
+    cons = prob.model.get_constraints()
+    for i in HX_IDS:
+        meta = cons[f"pre_mission.hx{i}.dP"]
+        assert meta["size"] == 2
+    for name in ("T_tank", "T_fuel_feed", "ipp_TIT", "N_ipp"):
+        assert f"limits.{name}.max" in cons
+    assert list(prob.model.get_objectives()) == ["mission_fuel.fuel_total"]
+
+
+def test_shortened_optimization_end_to_end(tmp_path):
+    out = tmp_path / "opt"
+    res = optimize_case(_short(tmp_path, maxiter=2), out=out)
+    on_disk = json.loads((out / "optimization.json").read_text())
+    assert on_disk == json.loads(json.dumps(res))
+    for key in ("objective", "initial", "final", "design", "iterations", "model_evaluations",
+                "gradient_evaluations", "success", "max_constraint_violation", "wall_s"):
+        assert key in on_disk, key
+    assert set(on_disk["design"]) == set(HX_IDS)
+    assert on_disk["model_evaluations"] >= 2 and on_disk["gradient_evaluations"] >= 1
+    # SLSQP decreases its merit function: not worse than the start beyond the tolerance
+    assert on_disk["final"] <= on_disk["initial"] * (1.0 + 1e-6)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["fuel_total_kg"] == pytest.approx(on_disk["final"], rel=1e-9)
+    for i in HX_IDS:
+        assert summary["hx"][i]["s_cold_mm"] == pytest.approx(on_disk["design"][i]["s_cold_mm"])
+    reader = om.CaseReader(str(out / "driver_cases.sql"))
+    assert len(reader.list_cases("driver", out_stream=None)) >= 2
+    for name in ("convergence.png", "cases.sql", "n2.html", "report.html",
+                 "exergy_destruction_rate.png"):
+        assert (out / name).is_file(), name
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("objective", ["fuel", "exergy"])
+def test_optimization_totals_against_finite_differences(tmp_path, objective):
+    # objective and every constraint wrt the 18 variables at the start point, central
+    # differences with a 1e-3 relative step (the solver noise argument of the mission's
+    # totals test): 1e-5 relative to each row's largest entry
+    data = short_case_data(tmp_path, solver={"newton_atol": 1e-9, "newton_rtol": 1e-12},
+                           mission={"segment_length_s": 100.0}, optimize={"objective": objective})
+    case = load_mission_case(data)
+    prob = build_optimization_problem(case)
+    prob.setup(mode="rev")
+    initialize_mission(prob, case)
+    prob.run_model()
+    data = prob.check_totals(method="fd", form="central", step=1e-3, step_calc="rel_avg",
+                             out_stream=None, driver_scaling=False)
+    rows = {}
+    for (of, wrt), d in data.items():
+        fd = d["J_fd"][0] if isinstance(d["J_fd"], list) else d["J_fd"]
+        a = np.atleast_2d(d.get("J_fwd", d.get("J_rev")))
+        rows.setdefault(of, []).append((a, np.atleast_2d(fd)))
+    for of, pairs in rows.items():
+        scale = max(np.max(np.abs(f)) for _, f in pairs)
+        err = max(np.max(np.abs(a - f)) for a, f in pairs)
+        assert err <= 1e-5 * scale + 1e-12, (of, err, scale)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("objective", ["fuel", "exergy"])
+def test_full_optimization_and_second_start(objective, tmp_path):
+    case = cases_dir() / f"optimize_{objective}.toml"
+    first = optimize_case(case, out=tmp_path / "individual")
+    assert first["success"], first["message"]
+    assert first["max_constraint_violation"] <= 1e-6
+    assert first["final"] <= first["initial"]
+    second = optimize_case(case, out=tmp_path / "center", start="center")
+    assert second["success"], second["message"]
+    assert abs(second["final"] - first["final"]) <= 5e-3 * first["final"]
