@@ -373,6 +373,9 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         prob.driver.add_recorder(om.SqliteRecorder(str(driver_sql.path)))
         for key in ("record_desvars", "record_objectives", "record_constraints"):
             prob.driver.recording_options[key] = True
+        # the design, objective and constraints of every evaluation (the whole mission is in
+        # the problem recorder's final case)
+        prob.driver.recording_options["includes"] = []
         prob.setup(mode="rev")
         if opt["start"] == "center":
             start_designs, resized = center_start(case, opt), []
