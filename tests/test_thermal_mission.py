@@ -277,3 +277,9 @@ def test_full_mission_cases(name, tmp_path):
     assert summary["max_K"]["IPP_TIT"] < summary["limits_K"]["IPP_TIT"]
     assert summary["ipp_max_speed_rpm"] < summary["ipp_speed_limit_rpm"]
     assert summary["min_entropy_generation_W_per_K"] > 0.0
+    # exergy over the whole mission: every subsystem, exchanger and the wake generate
+    # entropy at every node (min above); PS and AVS dominate, APTMS + FTMS a few percent
+    share = summary["exergy_share_of_total"]
+    assert share["PS"] + share["AVS"] > 0.5
+    assert 0.0 < share["APTMS"] + share["FTMS"] < 0.05
+    assert summary["exergy_GJ"]["fuel_in"] > summary["exergy_destroyed_GJ"]["total"]
