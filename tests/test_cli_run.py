@@ -55,6 +55,10 @@ GOOD = '[case]\nname = "t"\n'
      ["thermal.ipp_electrical_share = 1.6", "allowed 0 <= ipp_electrical_share <= 1"]),
     (GOOD + '[thermal]\nenabled = true\nmodels = { "9" = "original_lumped" }\n', None, None,
      ["thermal.models.9 names no HX", "allowed ids: 1, 2, 3, 4, 5, 6"]),
+    (GOOD + '[mission]\nfuel_exergy = "gibbs"\n', None, None,
+     ["mission.fuel_exergy = 'gibbs'", "allowed: 'lhv', 'surrogate'"]),
+    (GOOD + '[mission]\nfuel_exergy = "surrogate"\nfuel_surrogate = "none.csv"\n', None, None,
+     ["mission.fuel_surrogate = 'none.csv'", "does not exist"]),
 ])
 def test_bad_mission_case(tmp_path, capsys, text, profile, duty, fragments):
     case = _case(tmp_path, text, profile, duty)
