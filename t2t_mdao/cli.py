@@ -124,7 +124,7 @@ def build_parser():
                    help="start point (default: the case's optimize.start)")
     p.add_argument("--maxiter", type=int, default=None, help="optimizer iterations")
     p.add_argument("--out", default=None,
-                   help="output folder (default reports/optimize_<objective>/)")
+                   help="output folder (default reports/<case name>/)")
     p.set_defaults(func=_cmd_optimize)
 
     p = sub.add_parser("report", help="rebuild plots and report.html from a run's recorder")

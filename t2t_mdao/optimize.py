@@ -348,7 +348,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         A thermal mission case; its ``[optimize]`` section sets the defaults.
     objective : {'fuel', 'exergy'}, optional
     out : path-like, optional
-        Output folder (``reports/optimize_<objective>/`` by default).
+        Output folder (``reports/<case name>/`` by default).
     start : {'individual', 'center'}, optional
     maxiter : int, optional
     verbose : bool
@@ -366,7 +366,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
     prob = build_optimization_problem(case, opt)
     prob.driver = make_driver(opt)
     obj_name, obj_units, _ = OBJECTIVE_OUTPUTS[opt["objective"]]
-    out_dir = prepare_out_dir(out, default=f"optimize_{opt['objective']}")
+    out_dir = prepare_out_dir(out, default=case.name)
     with ScratchFile(out_dir / "cases.sql") as scratch, \
             ScratchFile(out_dir / "driver_cases.sql") as driver_sql:
         add_problem_recorder(prob, scratch.path)
