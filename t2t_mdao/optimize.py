@@ -331,6 +331,7 @@ def plot_convergence(driver_sql, objective, cons, out_dir):
     a2.semilogy(k, np.maximum(viol, 1e-12), "o-", ms=3, color="C3")
     a2.set_ylabel("max constraint violation\n(relative to the bound)")
     a2.set_xlabel("model evaluation")
+    a2.xaxis.get_major_locator().set_params(integer=True)
     for ax in (a1, a2):
         ax.grid(alpha=0.3)
     fig.tight_layout()
