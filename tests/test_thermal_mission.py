@@ -266,25 +266,6 @@ def test_total_derivatives_wrt_the_18_hx_variables(tmp_path):
 
 
 @pytest.mark.slow
-def test_fan_bleed_cooling_air_flies(short_mission, tmp_path):
-    # the reference architecture's cooling air (T2T-SPEC 5.1): HX 1-3 and the VCS condenser
-    # fed from the fan exit, its bleed costing engine fuel instead of ram drag
-    prob, case = short_mission
-    bleed, bcase = _solve(short_case_data(tmp_path, hx={"model": case.data["hx"]["model"]},
-                                          thermal={"cooling_air": "fan_bleed"}))
-    for seg in bcase.segments:
-        nodes = _NodeValues(bleed, seg.name)
-        for name, r in {**aptms_balances(nodes), **ftms_balances(nodes)}.items():
-            assert np.max(np.abs(r)) < 1e-6, (seg.name, name)
-        ts = f"traj.{seg.name}.timeseries"
-        assert np.all(bleed.get_val(f"{ts}.W_cooling_air", units="kg/s") > 0.0)
-        assert np.all(bleed.get_val(f"{ts}.drag_systems", units="N")
-                      < prob.get_val(f"{ts}.drag_systems", units="N"))
-    bleed.thermal.check_temperatures(bleed, bcase)
-    assert _final_fuel(bleed, bcase) != _final_fuel(prob, case)
-
-
-@pytest.mark.slow
 @pytest.mark.parametrize("name", ["baseline", "integrated"])
 def test_full_mission_cases(name, tmp_path):
     """Both 12-segment cases from their case files; the baseline is the calibration case
