@@ -418,6 +418,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         "start": opt["start"], "start_design": start_design,
         "start_resized_hx": resized, "design": design_values(prob),
         "bounds": {"s_mm": list(opt["bounds"]["s"]), "L_m": list(opt["bounds"]["L"])},
+        "constraints": {name: list(b) for name, b in cons.items()},
         "iterations": iterations, "model_evaluations": int(result.model_evals),
         "gradient_evaluations": int(result.deriv_evals),
         "failed_evaluations": int(getattr(prob.driver, "failed_evaluations", 0)),

@@ -237,6 +237,16 @@ def rebuild_report(run_dir):
         raise UserInputError(f"{run_dir}: no summary.json; allowed: a folder written by `t2t run`")
     summary = json.loads(summary_path.read_text())
     case = load_final_case(run_dir)
-    plots = plot_mission(case, run_dir)
+    plots = []
+    opt_path = run_dir / "optimization.json"
+    if opt_path.is_file() and (run_dir / "driver_cases.sql").is_file():
+        # a `t2t optimize` folder: its convergence plot from the driver recorder
+        from .optimize import plot_convergence
+
+        opt = json.loads(opt_path.read_text())
+        cons = {k: tuple(v) for k, v in opt["constraints"].items()}
+        plots.append(plot_convergence(run_dir / "driver_cases.sql", opt["objective"], cons,
+                                      run_dir))
+    plots += plot_mission(case, run_dir)
     write_report_html(run_dir, summary, plots)
     return plots

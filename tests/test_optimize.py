@@ -171,6 +171,10 @@ def test_shortened_optimization_end_to_end(tmp_path):
     for name in ("convergence.png", "cases.sql", "n2.html", "report.html",
                  "exergy_destruction_rate.png"):
         assert (out / name).is_file(), name
+    # `t2t report` rebuilds the optimization's plots, its convergence plot included
+    (out / "convergence.png").unlink()
+    assert main(["report", str(out)]) == 0
+    assert (out / "convergence.png").stat().st_size > 1000
 
 
 @pytest.mark.slow
