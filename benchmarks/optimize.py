@@ -6,8 +6,9 @@ and gradient evaluations for both objectives.
 Default cases: cases/optimize_fuel.toml and cases/optimize_exergy.toml (their ``[optimize]``
 settings, start at the individually optimized exchangers). Beside each: the original's
 Simulink optimization (T2T-SPEC 9): 863 mission simulations in 12 days for the fuel problem,
-422 in 3 days for the exergy problem; the ratio printed is the original's time over this
-run's wall time.
+422 in 3 days for the exergy problem; printed as the original's time over this run's wall
+time. Model and gradient times are also given as ratios to the first (cold) mission solve
+at the start point, measured in the same run.
 """
 
 import argparse
@@ -44,6 +45,10 @@ def main():
               f"{res['model_evaluations']} model evaluations, "
               f"{res['gradient_evaluations']} gradient evaluations "
               f"({res['failed_evaluations']} failed)")
+        print(f"  start-point mission solve {res['start_solve_s']:.1f} s (1.00); model "
+              f"evaluations {res['model_time_s']:.1f} s "
+              f"({res['model_time_s'] / res['start_solve_s']:.2f}), gradients "
+              f"{res['gradient_time_s']:.1f} s ({res['gradient_time_s'] / res['start_solve_s']:.2f})")
         print(f"  original (Simulink): {sims} simulations, {days:g} days = "
               f"{days * 86400 / wall:.0f} x this wall time")
         print("  " + json.dumps(res["design"]))

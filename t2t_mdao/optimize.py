@@ -384,7 +384,9 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
             start_designs, resized = individual_start(case, opt)
         _set_start(prob, start_designs)
         initialize_mission(prob, case)
+        t_start = time.perf_counter()
         prob.run_model()
+        start_solve = time.perf_counter() - t_start
         initial = float(prob.get_val(obj_name, units=obj_units)[0])
         start_design = design_values(prob)
         if verbose:
@@ -421,6 +423,8 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         "constraints": {name: list(b) for name, b in cons.items()},
         "iterations": iterations, "model_evaluations": int(result.model_evals),
         "gradient_evaluations": int(result.deriv_evals),
+        "model_time_s": float(result.model_time), "gradient_time_s": float(result.deriv_time),
+        "start_solve_s": start_solve,
         "failed_evaluations": int(getattr(prob.driver, "failed_evaluations", 0)),
         "success": success, "message": message, "max_constraint_violation": violation,
         "driver": type(prob.driver).__name__,
