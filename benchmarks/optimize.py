@@ -45,10 +45,10 @@ def main():
               f"{res['model_evaluations']} model evaluations, "
               f"{res['gradient_evaluations']} gradient evaluations "
               f"({res['failed_evaluations']} failed)")
-        print(f"  start-point mission solve {res['start_solve_s']:.1f} s (1.00); model "
-              f"evaluations {res['model_time_s']:.1f} s "
-              f"({res['model_time_s'] / res['start_solve_s']:.2f}), gradients "
-              f"{res['gradient_time_s']:.1f} s ({res['gradient_time_s'] / res['start_solve_s']:.2f})")
+        t1 = res["start_solve_s"]
+        print(f"  start-point mission solve {t1:.1f} s (1.00); model evaluations "
+              f"{res['model_time_s']:.1f} s ({res['model_time_s'] / t1:.2f}), gradients "
+              f"{res['gradient_time_s']:.1f} s ({res['gradient_time_s'] / t1:.2f})")
         print(f"  original (Simulink): {sims} simulations, {days:g} days = "
               f"{days * 86400 / wall:.0f} x this wall time")
         print("  " + json.dumps(res["design"]))

@@ -123,7 +123,8 @@ class VehicleExergyBalance(om.ExplicitComponent):
                ("h_rate", "m/s", 0.0, "altitude rate"), ("mass", "kg", 1e5, "vehicle mass"),
                ("T_amb", "K", 288.15, "ambient temperature"),
                ("T0", "K", 288.15, "dead-state temperature")]
-        ins += [(f"Xdot_des_{s}", "W", 0.0, f"exergy destruction rate of the {s}") for s in SUBSYSTEMS]
+        ins += [(f"Xdot_des_{s}", "W", 0.0, f"exergy destruction rate of the {s}")
+                for s in SUBSYSTEMS]
         for name, units, val, desc in ins:
             self.add_input(name, val=val * np.ones(nn), units=units, desc=desc)
         for name, units, ref, desc in (

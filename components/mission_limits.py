@@ -118,7 +118,8 @@ class MissionIntegral(om.ExplicitComponent):
     def setup(self):
         weights = self.options["weights"]
         for name, (units, total_units, desc) in self.options["quantities"].items():
-            self.add_output(name, val=0.0, units=total_units, desc=f"mission integral of the {desc}")
+            self.add_output(name, val=0.0, units=total_units,
+                            desc=f"mission integral of the {desc}")
             for k, w in enumerate(weights):
                 n = len(w)
                 self.add_input(f"{name}_{k}", val=np.zeros((n, 1)), units=units,

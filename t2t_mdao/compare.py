@@ -122,7 +122,8 @@ def format_comparison(table):
     for title, rows in sections:
         lines.append(title)
         for label, vals in rows:
-            lines.append(f"  {label}".ljust(width) + "".join(v.rjust(c) for v, c in zip(vals, cols)))
+            cells = "".join(v.rjust(c) for v, c in zip(vals, cols))
+            lines.append(f"  {label}".ljust(width) + cells)
     return "\n".join(lines)
 
 

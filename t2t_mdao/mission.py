@@ -121,7 +121,8 @@ class ThrustSplit(om.ExplicitComponent):
 ENGINE_OUTPUTS = (("fuel_flow_total", "fuel_flow_engines"), ("thrust_total", "thrust"),
                   ("thrust_max_total", "thrust_max"), ("thrust_idle_total", "thrust_idle"),
                   ("thrust_shortfall_total", "thrust_shortfall"), ("oil_heat", "oil_heat"),
-                  ("S_gen_installed", "S_gen_PS"), ("exhaust_exergy_installed", "exhaust_exergy_PS"),
+                  ("S_gen_installed", "S_gen_PS"),
+                  ("exhaust_exergy_installed", "exhaust_exergy_PS"),
                   ("Tt13", "T_fan_exit"), ("Pt13", "P_fan_exit"),
                   ("Tt3", "T_hpc_exit"), ("Pt3", "P_hpc_exit"), ("T4", "T4"), ("TSFC", "TSFC"),
                   ("throttle", "throttle"))
@@ -231,9 +232,9 @@ class T2TMissionODE(om.Group):
                 self.linear_solver = om.DirectSolver()
         self.add_subsystem("fuel", FuelConsumption(num_nodes=nn), promotes_inputs=["*"])
         # exergy (T2T-SPEC 8): fuel exergy, subsystem destruction, the vehicle balance
-        self.add_subsystem("fuel_exergy", FuelExergy(num_nodes=nn, model=d["mission"]["fuel_exergy"],
-                                                     surrogate=case.fuel_surrogate),
-                           promotes=["*"])
+        self.add_subsystem("fuel_exergy", FuelExergy(
+            num_nodes=nn, model=d["mission"]["fuel_exergy"], surrogate=case.fuel_surrogate),
+            promotes=["*"])
         self.add_subsystem("exergy_ps", SubsystemExergyDestruction(
             num_nodes=nn, name="PS", terms={"S_gen_PS": "entropy generation of the engines' "
                                                          "components (installed)"}),
@@ -339,8 +340,9 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
 STATIC_PARAMETERS = {"m_empty_payload": "kg", "S_ref": "m**2", "m_hx": "kg"}
 
 #: ODE outputs recorded in every phase's timeseries.
-DEFAULT_TIMESERIES = ("h", "mach", "h_rate", "T_amb", "P_amb", "rho", "V", "q", "gamma", "mass",
-                      "CL", "CL_required", "CD", "drag", "thrust_required", "Xdot_des_AVS",
-                      "P_offtake", "Q_generator", "T0", "H_star", "H_star_over_LHV",
-                      "Xdot_fuel", "P_mech", "S_gen_vehicle", "Xdot_des_total",
-                      "Xdot_des_wake_unmodelled", "Sgen_PS", "Xdot_des_PS") + tuple(n for _, n in ENGINE_OUTPUTS)
+DEFAULT_TIMESERIES = (("h", "mach", "h_rate", "T_amb", "P_amb", "rho", "V", "q", "gamma", "mass",
+                       "CL", "CL_required", "CD", "drag", "thrust_required", "Xdot_des_AVS",
+                       "P_offtake", "Q_generator", "T0", "H_star", "H_star_over_LHV",
+                       "Xdot_fuel", "P_mech", "S_gen_vehicle", "Xdot_des_total",
+                       "Xdot_des_wake_unmodelled", "Sgen_PS", "Xdot_des_PS")
+                      + tuple(n for _, n in ENGINE_OUTPUTS))

@@ -206,7 +206,8 @@ def individual_start(case, opt):
 
     points, settings, designs = hx_inputs(case)
     (s_lo, s_hi), (L_lo, L_hi) = opt["bounds"]["s"], opt["bounds"]["L"]
-    start = {i: {"s": np.array(d["s"], dtype=float), "L": float(d["L"])} for i, d in designs.items()}
+    start = {i: {"s": np.array(d["s"], dtype=float), "L": float(d["L"])}
+             for i, d in designs.items()}
     outside = [i for i, d in start.items()
                if np.any(d["s"] < s_lo) or np.any(d["s"] > s_hi) or not L_lo <= d["L"] <= L_hi]
     if not outside:
