@@ -4,6 +4,7 @@ import numpy as np
 import openmdao.api as om
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
+from helpers import component_problem
 from t2t_mdao.components.electrical import ElectricalPowerBalance
 from t2t_mdao.components.fuel_system import FuelConsumption
 from t2t_mdao.components.segment_profile import SegmentProfile
@@ -13,12 +14,7 @@ NN = 5
 
 
 def _run(comp, **values):
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("c", comp, promotes=["*"])
-    prob.setup(force_alloc_complex=True)
-    for k, v in values.items():
-        prob.set_val(k, v)
-    prob.run_model()
+    prob = component_problem(comp, **values)
     assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-10, rtol=1e-10)
     return prob
 
