@@ -24,7 +24,8 @@ Choices and deviations (documented in the parameters too):
   (the rest is dumped): both controllers act on the temperature of their thermal mass.
 * The IPP shaft carries a starter-generator/accessory load ``P_ipp_load`` (input): without
   it the cooling turbine and the bleed air's own expansion would drive the compressor and
-  the IPP would burn no fuel. Its default is the calibration knob of the IPP fuel.
+  the IPP would burn no fuel. In the mission it is the IPP generator's share of the
+  electrical demand (``components/electrical.py``), the calibration knob of the IPP fuel.
 * The turbine exhausts to a conditioned-air plenum at ``max(P_amb, P_cabin_min) + dP``
   (smooth max), the IPP power turbine to ``exhaust_pressure_ratio * P_amb``.
 * The VCS is in the FTMS group (it sits on the fuel recirculation line); its condenser fan
@@ -328,17 +329,20 @@ class AptmsGroup(om.Group):
             promotes=["*"])
         add("press", AptmsPressures(num_nodes=nn, params=p), promotes=["*"])
         # controllers
-        for name, cp, y, ysp, uy, uu, u in (
-                ("ctrl_hx1", p.lca.controller, "T_lca_supply", "T_lca_set", "K", None, "u_hx1"),
+        # (feed-forward signals: the IPP's fuel anticipates its shaft load)
+        for name, cp, y, ysp, uy, uu, u, ff in (
+                ("ctrl_hx1", p.lca.controller, "T_lca_supply", "T_lca_set", "K", None, "u_hx1",
+                 None),
                 ("ctrl_ipp", p.ipp.controller, "N_ipp", "N_ipp_set", "rpm", "kg/s",
-                 "W_fuel_ipp"),
+                 "W_fuel_ipp", ("P_ipp_load", "W")),
                 ("ctrl_cockpit", p.cabin.cockpit_controller, "T_cockpit", "T_cockpit_set", "K",
-                 None, "u_trim"),
-                ("ctrl_aca", p.aca.controller, "T_aca", "T_aca_set", "K", None, "u_aca")):
+                 None, "u_trim", None),
+                ("ctrl_aca", p.aca.controller, "T_aca", "T_aca_set", "K", None, "u_aca", None)):
             xi = "xi_" + name.split("_", 1)[1]
+            with_ff = [("ff", ff[0])] if ff and cp.Kff != 0.0 else []
             add(name, PIController(num_nodes=nn, params=cp, units_y=uy, units_u=uu,
-                                   state_name=xi),
-                promotes_inputs=[("y", y), ("y_set", ysp), ("xi", xi)],
+                                   units_ff=ff[1] if ff else None, state_name=xi),
+                promotes_inputs=[("y", y), ("y_set", ysp), ("xi", xi)] + with_ff,
                 promotes_outputs=[("u", u), ("xi_rate", f"{xi}_rate"),
                                   ("error", f"{name}_error")])
         add("flows", AptmsFlows(num_nodes=nn, params=p),

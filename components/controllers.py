@@ -7,7 +7,7 @@ integral settles instead of growing:
 
     e      = y - y_set          (increase_when='above': e.g. a cooling valve)
              y_set - y          (increase_when='below': e.g. fuel flow for shaft speed)
-    u_raw  = bias + Kp e + xi
+    u_raw  = bias + Kff ff + Kp e + xi     (ff: an optional measured disturbance)
     u      = smooth_clip(u_raw, lo, hi)
     dxi/dt = Ki e + (u - u_raw) / T_track
 
@@ -74,6 +74,7 @@ class PIController(om.ExplicitComponent):
     y : (nn,), units_y, measurement
     y_set : (nn,), units_y, set point
     xi : (nn,), units_u, integral state
+    ff : (nn,), units_ff, feed-forward signal (only when ``params.Kff != 0``)
 
     Outputs
     -------
@@ -86,7 +87,7 @@ class PIController(om.ExplicitComponent):
     -------
     num_nodes : int
     params : PIParams
-    units_y, units_u : str or None
+    units_y, units_u, units_ff : str or None
     state_name : str
         Name of the integral state (used in the dymos tags of ``xi_rate``).
     """
@@ -96,6 +97,8 @@ class PIController(om.ExplicitComponent):
         self.options.declare("params", desc="PIParams of the controller")
         self.options.declare("units_y", default=None, allow_none=True, desc="measurement units")
         self.options.declare("units_u", default=None, allow_none=True, desc="command units")
+        self.options.declare("units_ff", default=None, allow_none=True,
+                             desc="feed-forward signal units")
         self.options.declare("state_name", default="xi", types=str, desc="integral state name")
 
     def setup(self):
@@ -107,6 +110,11 @@ class PIController(om.ExplicitComponent):
         self.add_input("y", val=np.zeros(nn), units=uy, desc="measurement")
         self.add_input("y_set", val=np.zeros(nn), units=uy, desc="set point")
         self.add_input("xi", val=np.zeros(nn), units=uu, desc="integral state")
+        self._inputs = ["y", "y_set", "xi"]
+        if p.Kff != 0.0:
+            self.add_input("ff", val=np.zeros(nn), units=self.options["units_ff"],
+                           desc="feed-forward signal")
+            self._inputs.append("ff")
         self.add_output("u", val=p.bias * np.ones(nn), units=uu, desc="limited command")
         self.add_output("u_raw", val=p.bias * np.ones(nn), units=uu, desc="unlimited command")
         self.add_output("error", val=np.zeros(nn), units=uy, desc="signed control error")
@@ -115,7 +123,7 @@ class PIController(om.ExplicitComponent):
                         desc="rate of the integral state",
                         tags=[f"dymos.state_rate_source:{sname}",
                               f"dymos.state_units:{uu or 'unitless'}"])
-        self.declare_partials(["u", "u_raw", "xi_rate"], ["y", "y_set", "xi"], rows=ar, cols=ar)
+        self.declare_partials(["u", "u_raw", "xi_rate"], self._inputs, rows=ar, cols=ar)
         sgn = 1.0 if p.increase_when == "above" else -1.0
         self._sgn = sgn
         self.declare_partials("error", "y", rows=ar, cols=ar, val=sgn)
@@ -125,6 +133,8 @@ class PIController(om.ExplicitComponent):
         p = self.options["params"]
         e = self._sgn * (inputs["y"] - inputs["y_set"])
         u_raw = p.bias + p.Kp * e + inputs["xi"]
+        if p.Kff != 0.0:
+            u_raw = u_raw + p.Kff * inputs["ff"]
         u, du = smooth_clip(u_raw, p.lo, p.hi, p.width)
         rate = p.Ki * e + (u - u_raw) / p.T_track
         return e, u_raw, u, du, rate
@@ -140,8 +150,10 @@ class PIController(om.ExplicitComponent):
         p = self.options["params"]
         _, _, _, du, _ = self._eval(inputs)
         s = self._sgn
-        for name, de in (("y", s), ("y_set", -s), ("xi", 0.0)):
-            draw = p.Kp * de + (1.0 if name == "xi" else 0.0)
+        for name, draw in (("y", p.Kp * s), ("y_set", -p.Kp * s), ("xi", 1.0), ("ff", p.Kff)):
+            if name not in self._inputs:
+                continue
+            de = {"y": s, "y_set": -s}.get(name, 0.0)
             partials["u_raw", name] = draw + 0.0 * du
             partials["u", name] = du * draw
             partials["xi_rate", name] = p.Ki * de + (du - 1.0) * draw / p.T_track

@@ -2,25 +2,32 @@
 
 The electrical demand (REPS and HPEAS duty cycles plus the thermal subsystems' pumps, fans
 and vapor-cycle compressor) is supplied by the engine-driven generators and, for a share
-``ipp_share`` of the duty-cycle loads (``ipp_loads``), by the starter-generator on the IPP
-shaft (the integrated power package's electrical role; the thermal systems' own variable
-loads stay on the engines, so the IPP load stays within its rating). Both generators have
-the same efficiency; their losses are the generator heat ``Q_generator``, a fuel-cooled
-load of the FTMS.
+``ipp_share`` of the loads named in ``ipp_loads``, by the starter-generator on the IPP shaft
+(the integrated power package's electrical role). Both generators have the same
+efficiency; their losses are the generator heat ``Q_generator``, a fuel-cooled load of the
+FTMS.
 """
 
 import numpy as np
 import openmdao.api as om
 
+from .thermo import softplus
+
 #: The duty-cycle electrical loads (REPS and HPEAS tables).
 DUTY_LOADS = ("P_elec", "P_actuator")
+
+#: Width of the smooth cap at the IPP generator's rating, as a fraction of the rating.
+RATING_WIDTH = 0.02
 
 
 class ElectricalPowerBalance(om.ExplicitComponent):
     """Shaft power drawn from the engines and the IPP to supply the electrical demand.
 
-    ``P_demand = sum(loads)``, ``P_ipp_load = s sum(ipp_loads) / eta`` (IPP generator),
-    ``P_offtake = (P_demand - s sum(ipp_loads)) / (eta n_engines)`` per engine,
+    ``P_demand = sum(loads)``; the IPP generator supplies
+    ``P_ipp_elec = smin(s sum(ipp_loads), rating)``, its share capped smoothly at its rating
+    (``rating - softplus(rating - x, width)``, ``width = RATING_WIDTH rating``; no cap
+    without a rating); ``P_ipp_load = P_ipp_elec / eta`` is its shaft load;
+    ``P_offtake = (P_demand - P_ipp_elec) / (eta n_engines)`` per engine;
     ``Q_generator = P_demand (1/eta - 1)``.
 
     Inputs
@@ -31,6 +38,7 @@ class ElectricalPowerBalance(om.ExplicitComponent):
     -------
     P_demand : (nn,), W, electrical demand
     P_offtake : (nn,), W, HP-shaft power offtake per engine
+    P_ipp_elec : (nn,), W, electrical power of the IPP starter-generator
     P_ipp_load : (nn,), W, shaft load of the IPP starter-generator
     Q_generator : (nn,), W, generator heat (total)
 
@@ -40,6 +48,7 @@ class ElectricalPowerBalance(om.ExplicitComponent):
     n_engines : int
     efficiency : float, generator efficiency (shaft to electric)
     ipp_share : float, share of the ``ipp_loads`` supplied by the IPP generator (0..1)
+    ipp_rating : float or None, W, electrical rating of the IPP generator
     loads : tuple of str, names of the electrical-load inputs
     ipp_loads : tuple of str, the loads the IPP generator shares (default: the duty cycles)
     """
@@ -50,34 +59,64 @@ class ElectricalPowerBalance(om.ExplicitComponent):
         self.options.declare("efficiency", default=0.9, types=float, desc="generator efficiency")
         self.options.declare("ipp_share", default=0.0, types=float,
                              desc="share of the electrical demand supplied by the IPP")
+        self.options.declare("ipp_rating", default=None, types=float, allow_none=True,
+                             desc="electrical rating of the IPP generator, W (None: no cap)")
         self.options.declare("loads", default=DUTY_LOADS, types=tuple,
                              desc="names of the electrical-load inputs")
         self.options.declare("ipp_loads", default=DUTY_LOADS, types=tuple,
                              desc="loads of which the IPP generator supplies ipp_share")
 
-    def _coefficients(self, load):
-        """d(output)/d(load) of every output."""
-        eta, n, s = (self.options[k] for k in ("efficiency", "n_engines", "ipp_share"))
-        s = s if load in self.options["ipp_loads"] else 0.0
-        return {"P_demand": 1.0, "P_offtake": (1.0 - s) / (eta * n), "P_ipp_load": s / eta,
-                "Q_generator": 1.0 / eta - 1.0}
-
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        for name in self.options["loads"]:
+        loads = self.options["loads"]
+        for name in loads:
             self.add_input(name, val=np.zeros(nn), units="W", desc=f"electrical load {name}")
         descs = {"P_demand": "electrical demand", "P_offtake": "HP-shaft power offtake per engine",
+                 "P_ipp_elec": "electrical power of the IPP starter-generator",
                  "P_ipp_load": "shaft load of the IPP starter-generator",
                  "Q_generator": "generator heat"}
         for out in descs:
             self.add_output(out, val=np.zeros(nn), units="W", ref=1e5, desc=descs[out])
-        for name in self.options["loads"]:
-            for out, c in self._coefficients(name).items():
-                if c != 0.0:
-                    self.declare_partials(out, name, rows=ar, cols=ar, val=c)
+        eta = self.options["efficiency"]
+        self.declare_partials("P_demand", loads, rows=ar, cols=ar, val=1.0)
+        self.declare_partials("Q_generator", loads, rows=ar, cols=ar, val=1.0 / eta - 1.0)
+        self.declare_partials("P_offtake", loads, rows=ar, cols=ar)
+        shared = self._shared()
+        if shared:
+            self.declare_partials(["P_ipp_elec", "P_ipp_load"], shared, rows=ar, cols=ar)
+
+    def _shared(self):
+        if self.options["ipp_share"] == 0.0:
+            return []
+        return [n for n in self.options["loads"] if n in self.options["ipp_loads"]]
+
+    def _ipp(self, inputs):
+        """The IPP generator's power and d(power)/d(shared load)."""
+        s, rating = self.options["ipp_share"], self.options["ipp_rating"]
+        x = s * sum((inputs[n] for n in self._shared()), 0.0 * inputs[self.options["loads"][0]])
+        if rating is None:
+            return x, s + 0.0 * x
+        sp, dsp = softplus(rating - x, RATING_WIDTH * rating)
+        return rating - sp, s * dsp
 
     def compute(self, inputs, outputs):
-        for out in ("P_demand", "P_offtake", "P_ipp_load", "Q_generator"):
-            outputs[out] = sum(self._coefficients(name)[out] * inputs[name]
-                               for name in self.options["loads"])
+        eta, n = self.options["efficiency"], self.options["n_engines"]
+        demand = sum(inputs[name] for name in self.options["loads"])
+        P_ipp, _ = self._ipp(inputs)
+        outputs["P_demand"] = demand
+        outputs["P_ipp_elec"] = P_ipp
+        outputs["P_ipp_load"] = P_ipp / eta
+        outputs["P_offtake"] = (demand - P_ipp) / (eta * n)
+        outputs["Q_generator"] = demand * (1.0 / eta - 1.0)
+
+    def compute_partials(self, inputs, partials):
+        eta, n = self.options["efficiency"], self.options["n_engines"]
+        _, dP = self._ipp(inputs)
+        shared = self._shared()
+        for name in self.options["loads"]:
+            d = dP if name in shared else 0.0
+            partials["P_offtake", name] = (1.0 - d) / (eta * n) + 0.0 * dP
+            if name in shared:
+                partials["P_ipp_elec", name] = dP
+                partials["P_ipp_load", name] = dP / eta

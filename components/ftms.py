@@ -90,8 +90,9 @@ class FuelTank(om.ExplicitComponent):
         self.declare_partials("m_fuel_rate", "mdot_return", rows=ar, cols=ar, val=1.0)
         self.declare_partials("m_fuel_rate", "mdot_out", rows=ar, cols=ar, val=-1.0)
         UA = self.options["UA"]
-        self.declare_partials("Q_wall", "T_wall", rows=ar, cols=ar, val=UA)
-        self.declare_partials("Q_wall", "T_tank", rows=ar, cols=ar, val=-UA)
+        if UA != 0.0:  # an adiabatic tank has no Q_wall partials to declare
+            self.declare_partials("Q_wall", "T_wall", rows=ar, cols=ar, val=UA)
+            self.declare_partials("Q_wall", "T_tank", rows=ar, cols=ar, val=-UA)
 
     def _eval(self, inputs):
         f, UA = self._f, self.options["UA"]

@@ -86,18 +86,22 @@ def _positive(where, **kv):
 # ------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class PIParams(_Params):
-    """A PI controller ``u = clip(bias + Kp e + xi)``, ``dxi/dt = Ki e + (u - u_raw)/T_track``.
+    """A PI controller ``u = clip(bias + Kff ff + Kp e + xi)``,
+    ``dxi/dt = Ki e + (u - u_raw)/T_track``.
 
     ``e = y - y_set`` if ``increase_when == 'above'`` (a cooling valve opens when too hot),
     ``e = y_set - y`` if ``'below'`` (fuel rises when the speed is low). Gains are in the
     controlled output's units per measurement unit (``Kp``) and per unit-second (``Ki``);
-    ``width`` is the rounding of the smooth saturation, in output units.
+    ``Kff`` is an optional feed-forward gain on a measured disturbance ``ff`` (load
+    anticipation; 0: none); ``width`` is the rounding of the smooth saturation, in output
+    units.
     """
 
     Kp: float = 0.0
     Ki: float = 1e-3
     T_track: float = 30.0
     bias: float = 0.5
+    Kff: float = 0.0
     lo: float = 0.0
     hi: float = 1.0
     width: float = 0.01
@@ -214,8 +218,9 @@ class IppParams(_Params):
     eta_power_turbine: float = 0.85
     #: Exhaust back pressure / ambient pressure (exhaust duct and nozzle).
     exhaust_pressure_ratio: float = 1.05
-    #: Shaft load of the IPP starter-generator and accessories, W (input of the group; this
-    #: default is the calibration knob of the IPP fuel, ~0.037 kg/s average).
+    #: Shaft load of the IPP starter-generator and accessories, W: the default of the
+    #: group's input ``P_ipp_load`` when it stands alone (in the mission the electrical
+    #: balance sets it from ``thermal.ipp_electrical_share``).
     P_load: float = 4.8e5
     #: Bearing and windage loss at the design speed, W (grows with speed squared).
     P_loss_design: float = 5.0e3
@@ -228,10 +233,13 @@ class IppParams(_Params):
     N_set: float = 50000.0
     N_max: float = 60000.0
     TIT_max: float = 1500.0
-    #: PI on the IPP fuel flow (kg/s), holding the shaft speed.
+    #: PI on the IPP fuel flow (kg/s), holding the shaft speed, with load anticipation: a
+    #: feed-forward of the shaft load ``P_ipp_load`` at ~1/(28 MJ/kg), the fuel per unit of
+    #: load at altitude (the integral trims the rest). Without it the speed sags 9 % while the
+    #: fans' power ramps up in the take-off acceleration.
     controller: PIParams = field(default_factory=lambda: PIParams(
-        Kp=2.0e-6, Ki=1.0e-7, T_track=20.0, bias=0.035, lo=0.0, hi=0.08, width=5.0e-4,
-        increase_when="below"))
+        Kp=2.0e-6, Ki=1.0e-7, T_track=20.0, bias=0.0, Kff=3.5e-8, lo=0.0, hi=0.08,
+        width=5.0e-4, increase_when="below"))
 
     def validate(self, where):
         _positive(where, W_air_min=self.W_air_min, FAR_design=self.FAR_design,
@@ -410,9 +418,30 @@ class FtmsParameters(_Params):
     vcs: VcsParams = field(default_factory=VcsParams)
 
 
+#: The one controller with a feed-forward signal: the IPP's fuel anticipates its shaft load.
+FEEDFORWARD_CONTROLLERS = ("aptms.ipp.controller",)
+
+
+def _controllers(obj, where):
+    """``(dotted name, PIParams)`` of every controller inside a parameter dataclass."""
+    for f in fields(obj):
+        val = getattr(obj, f.name)
+        if isinstance(val, PIParams):
+            yield f"{where}.{f.name}", val
+        elif dataclasses.is_dataclass(val):
+            yield from _controllers(val, f"{where}.{f.name}")
+
+
 @dataclass(frozen=True)
 class ThermalParameters(_Params):
     """APTMS and FTMS parameters together (the ``[thermal]`` table of a case file)."""
 
     aptms: AptmsParameters = field(default_factory=AptmsParameters)
     ftms: FtmsParameters = field(default_factory=FtmsParameters)
+
+    def validate(self, where):
+        for name, ctrl in _controllers(self, ""):
+            if ctrl.Kff != 0.0 and name[1:] not in FEEDFORWARD_CONTROLLERS:
+                raise ValueError(f"{where}{name}.Kff = {ctrl.Kff}: only "
+                                 f"{', '.join(FEEDFORWARD_CONTROLLERS)} has a feed-forward "
+                                 "signal (allowed Kff = 0 elsewhere)")

@@ -210,7 +210,10 @@ class T2TMissionODE(om.Group):
         loads = DUTY_LOADS + (thermal.electrical_loads if thermal else ())
         self.add_subsystem("reps", ElectricalPowerBalance(
             num_nodes=nn, n_engines=n_eng, efficiency=d["electrical"]["generator_efficiency"],
-            ipp_share=thermal.ipp_share if thermal else 0.0, loads=loads), promotes=["*"])
+            ipp_share=thermal.ipp_share if thermal else 0.0, loads=loads,
+            ipp_rating=thermal.ipp_rating if thermal else None,
+            ipp_loads=loads if thermal and thermal.ipp_shares_all else DUTY_LOADS),
+            promotes=["*"])
         self.add_subsystem("thrust_split", ThrustSplit(num_nodes=nn, n_engines=n_eng),
                            promotes=["*"])
         engine, outputs = self.options["engine_builder"](nn, case)

@@ -13,8 +13,9 @@ Couplings (T2T-SPEC 5, 9):
   (``thermal.cooling_air``), its momentum drag or its bleed costing the engines;
 * the exchangers' pressure drops cost fan/pump power, an electrical load;
 * the electrical demand (duty cycles, pumps, fans, VCS) is supplied by the engine
-  generators and, for ``thermal.ipp_electrical_share``, by the IPP starter-generator, whose
-  shaft load sets the IPP fuel flow;
+  generators and, for ``thermal.ipp_electrical_share`` of the ``thermal.ipp_loads``, by the
+  IPP starter-generator, whose shaft load sets the IPP fuel flow (the IPP fuel
+  calibration: 80 % of every load, see cases/baseline.toml);
 * IPP fuel counts in the mission fuel; engine-bearing heat (one engine's loop, HX 6) and
   the fuel temperature at the engines close the loop with the propulsion model.
 
@@ -63,8 +64,15 @@ THERMAL_SCHEMA = {
     "enabled": Field(bool, False, doc="fly the APTMS, FTMS and the six exchangers"),
     "cooling_air": Field(str, "ram", choices=("ram", "fan_bleed"),
                          doc="source of the HX 1-3 and VCS cooling air"),
-    "ipp_electrical_share": Field(float, 0.6, lo=0.0, hi=1.0,
+    "ipp_electrical_share": Field(float, 0.8, lo=0.0, hi=1.0,
                                   doc="share of the electrical demand the IPP generator supplies"),
+    "ipp_loads": Field(str, "all", choices=("duty", "all"),
+                       doc="loads the IPP generator shares: the duty cycles, or also the "
+                           "thermal systems' pumps, fans and VCS"),
+    "ipp_generator_rating_W": Field(float, 8.0e5, lo=1.0e4, hi=5.0e6,
+                                    doc="electrical rating of the IPP starter-generator: its "
+                                        "share is capped there (smoothly), the engines "
+                                        "supply the rest"),
     "n_axial": Field(int, 6, lo=1, hi=40, doc="axial nodes of each transient exchanger"),
     "hx_dynamics": Field(str, "quasi_steady", choices=("quasi_steady", "transient"),
                          doc="exchanger wall and fluid temperatures: at their steady state at "
@@ -96,7 +104,7 @@ class QuasiSteadyExchanger(om.Group):
     """
 
     def initialize(self):
-        self.options.declare("model", desc="the exchanger model instance")
+        self.options.declare("model", desc="the exchanger model instance", recordable=False)
         self.options.declare("states", types=dict, desc="the model's state listing")
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
 
@@ -150,6 +158,8 @@ class ThermalSystem:
             raise UserInputError(f"{where}thermal.models.{sorted(unknown)[0]} names no HX; "
                                  f"allowed ids: {', '.join(HX_IDS)}")
         self.ipp_share = t["ipp_electrical_share"]
+        self.ipp_shares_all = t["ipp_loads"] == "all"
+        self.ipp_rating = t["ipp_generator_rating_W"]
         self.ram = t["cooling_air"] == "ram"
 
     #: electrical loads the thermal systems add to the REPS balance

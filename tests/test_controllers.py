@@ -59,6 +59,25 @@ def test_pi_controller_law_and_partials(direction):
     assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=TOL, rtol=TOL)
 
 
+def test_pi_controller_feed_forward():
+    # load anticipation: u_raw gains Kff ff, the rest of the law is unchanged
+    p = PIParams(Kp=2e-6, Ki=1e-7, T_track=20.0, bias=0.0, Kff=3.5e-8, lo=0.0, hi=0.08,
+                 width=5e-4, increase_when="below")
+    N = np.array([48000.0, 50000.0, 50500.0, 52000.0])
+    P = np.array([2e5, 5e5, 8e5, 2.5e6])
+    xi = np.array([0.01, 0.0, -0.005, 0.02])
+    prob = _problem(PIController(num_nodes=4, params=p, units_y="rpm", units_u="kg/s",
+                                 units_ff="W"), y=N, y_set=50000.0, xi=xi, ff=P)
+    raw = 3.5e-8 * P + 2e-6 * (50000.0 - N) + xi
+    assert_near_equal(prob["u_raw"], raw, 1e-14)
+    assert_near_equal(prob["u"], smooth_clip(raw, 0.0, 0.08, 5e-4)[0], 1e-14)
+    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=TOL, rtol=TOL)
+    # only the IPP's controller has a feed-forward signal
+    from t2t_mdao.components.thermal_parameters import ThermalParameters
+    with pytest.raises(ValueError, match=r"aca\.controller\.Kff = 1.0: only aptms\.ipp"):
+        ThermalParameters.from_dict({"aptms": {"aca": {"controller": {"Kff": 1.0}}}})
+
+
 def _simulate(params, y_set, t_end=3000.0, dt=1.0, gain=40.0, tau=100.0, disturbance=None,
               y0=None):
     """First-order plant ``tau dy/dt = gain u - (y - 280) + d(t)`` under the PI (RK4).

@@ -40,6 +40,25 @@ def test_electrical_power_balance():
     # the IPP shares the duty-cycle loads only (P_pump stays on the engines)
     assert_near_equal(prob["P_ipp_load"], 0.3 * (P - 1e4) / 0.9, 1e-14)
     assert_near_equal(prob["Q_generator"], P * (1 / 0.9 - 1), 1e-14)
+    # sharing every load (the case files' setting) moves P_pump to the IPP as well
+    prob = _run(ElectricalPowerBalance(num_nodes=NN, n_engines=4, efficiency=0.9, ipp_share=0.3,
+                                       loads=("P_elec", "P_actuator", "P_pump"),
+                                       ipp_loads=("P_elec", "P_actuator", "P_pump")),
+                P_elec=np.linspace(2e5, 3e5, NN), P_actuator=4e4, P_pump=1e4)
+    assert_near_equal(prob["P_ipp_load"], 0.3 * P / 0.9, 1e-14)
+    assert_near_equal(4 * prob["P_offtake"], 0.7 * P / 0.9, 1e-14)
+    # a rated IPP generator: its share is capped smoothly at the rating, the engines take
+    # the rest (a distance d below the rating the cap takes less than w exp(-d/w), w = 2 %
+    # of the rating: 0.35 W at 50 kW below it)
+    prob = _run(ElectricalPowerBalance(num_nodes=NN, n_engines=4, efficiency=0.9, ipp_share=1.0,
+                                       ipp_rating=2.6e5, loads=("P_elec", "P_pump"),
+                                       ipp_loads=("P_elec", "P_pump")),
+                P_elec=np.array([5e4, 1.0e5, 2.0e5, 2.6e5, 5e5]), P_pump=1e4)
+    P = np.array([6e4, 1.1e5, 2.1e5, 2.7e5, 5.1e5])
+    assert_near_equal(prob["P_ipp_elec"][:3], P[:3], 2e-6)
+    assert 2.5e5 < prob["P_ipp_elec"][3] < 2.6e5
+    assert_near_equal(prob["P_ipp_elec"][4], 2.6e5, 1e-12)
+    assert_near_equal(4 * 0.9 * prob["P_offtake"] + prob["P_ipp_elec"], P, 1e-14)
 
 
 def test_fuel_consumption():
