@@ -258,9 +258,11 @@ def test_total_derivatives_wrt_the_18_hx_variables(tmp_path):
     of = [final, "limits.T_fuel_feed.max", "exergy.X_des_total"]
     wrt = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]
     assert sum(prob.get_val(w).size for w in wrt) == 18
-    # a 1e-3 relative central step: the FTMS exchangers move the fuel by ~1e-10 of itself
-    # per 1e-6 step, below the solver noise; the truncation error of 1e-3 is ~1e-7
-    data = prob.check_totals(of=of, wrt=wrt, method="fd", form="central", step=1e-3,
+    # a 5e-4 relative central step: the FTMS exchangers move the fuel by ~1e-10 of itself
+    # per 1e-6 step, below the solver noise; the truncation error grows as step**2, largest
+    # in the exergy total (curvature of the IPP generator's smooth rating cap): measured
+    # 6.5e-5, 1.6e-5 and 4.1e-6 of d X_des_total / d L_1 at 2e-3, 1e-3 and 5e-4
+    data = prob.check_totals(of=of, wrt=wrt, method="fd", form="central", step=5e-4,
                              step_calc="rel_avg", out_stream=None)
     for key, d in data.items():
         fd = d["J_fd"][0] if isinstance(d["J_fd"], list) else d["J_fd"]
