@@ -150,10 +150,11 @@ class PIController(om.ExplicitComponent):
         p = self.options["params"]
         _, _, _, du, _ = self._eval(inputs)
         s = self._sgn
-        for name, draw in (("y", p.Kp * s), ("y_set", -p.Kp * s), ("xi", 1.0), ("ff", p.Kff)):
+        # (input, d error, d u_raw)
+        for name, de, draw in (("y", s, p.Kp * s), ("y_set", -s, -p.Kp * s), ("xi", 0.0, 1.0),
+                               ("ff", 0.0, p.Kff)):
             if name not in self._inputs:
                 continue
-            de = {"y": s, "y_set": -s}.get(name, 0.0)
             partials["u_raw", name] = draw + 0.0 * du
             partials["u", name] = du * draw
             partials["xi_rate", name] = p.Ki * de + (du - 1.0) * draw / p.T_track

@@ -82,19 +82,16 @@ class ElectricalPowerBalance(om.ExplicitComponent):
         self.declare_partials("P_demand", loads, rows=ar, cols=ar, val=1.0)
         self.declare_partials("Q_generator", loads, rows=ar, cols=ar, val=1.0 / eta - 1.0)
         self.declare_partials("P_offtake", loads, rows=ar, cols=ar)
-        shared = self._shared()
-        if shared:
-            self.declare_partials(["P_ipp_elec", "P_ipp_load"], shared, rows=ar, cols=ar)
-
-    def _shared(self):
-        if self.options["ipp_share"] == 0.0:
-            return []
-        return [n for n in self.options["loads"] if n in self.options["ipp_loads"]]
+        # the loads the IPP generator shares
+        self._shared = ([] if self.options["ipp_share"] == 0.0 else
+                        [n for n in loads if n in self.options["ipp_loads"]])
+        if self._shared:
+            self.declare_partials(["P_ipp_elec", "P_ipp_load"], self._shared, rows=ar, cols=ar)
 
     def _ipp(self, inputs):
         """The IPP generator's power and d(power)/d(shared load)."""
         s, rating = self.options["ipp_share"], self.options["ipp_rating"]
-        x = s * sum((inputs[n] for n in self._shared()), 0.0 * inputs[self.options["loads"][0]])
+        x = s * sum((inputs[n] for n in self._shared), 0.0 * inputs[self.options["loads"][0]])
         if rating is None:
             return x, s + 0.0 * x
         sp, dsp = softplus(rating - x, RATING_WIDTH * rating)
@@ -113,10 +110,9 @@ class ElectricalPowerBalance(om.ExplicitComponent):
     def compute_partials(self, inputs, partials):
         eta, n = self.options["efficiency"], self.options["n_engines"]
         _, dP = self._ipp(inputs)
-        shared = self._shared()
         for name in self.options["loads"]:
-            d = dP if name in shared else 0.0
+            d = dP if name in self._shared else 0.0
             partials["P_offtake", name] = (1.0 - d) / (eta * n) + 0.0 * dP
-            if name in shared:
+            if name in self._shared:
                 partials["P_ipp_elec", name] = dP
                 partials["P_ipp_load", name] = dP / eta

@@ -212,7 +212,7 @@ class T2TMissionODE(om.Group):
             num_nodes=nn, n_engines=n_eng, efficiency=d["electrical"]["generator_efficiency"],
             ipp_share=thermal.ipp_share if thermal else 0.0, loads=loads,
             ipp_rating=thermal.ipp_rating if thermal else None,
-            ipp_loads=loads if thermal and thermal.ipp_shares_all else DUTY_LOADS),
+            ipp_loads=thermal.ipp_loads if thermal else DUTY_LOADS),
             promotes=["*"])
         self.add_subsystem("thrust_split", ThrustSplit(num_nodes=nn, n_engines=n_eng),
                            promotes=["*"])

@@ -29,6 +29,7 @@ default is therefore ram air; ``cooling_air = "fan_bleed"`` restores the referen
 import openmdao.api as om
 
 from t2t_mdao.components.bleed import BleedConditioning
+from t2t_mdao.components.electrical import DUTY_LOADS
 from t2t_mdao.components.aptms import (APTMS_ENTROPY_SOURCES, AptmsGroup,
                                        aptms_path_constraints, aptms_state_info)
 from t2t_mdao.components.exergy_balance import SubsystemExergyDestruction
@@ -158,7 +159,8 @@ class ThermalSystem:
             raise UserInputError(f"{where}thermal.models.{sorted(unknown)[0]} names no HX; "
                                  f"allowed ids: {', '.join(HX_IDS)}")
         self.ipp_share = t["ipp_electrical_share"]
-        self.ipp_shares_all = t["ipp_loads"] == "all"
+        # the loads the IPP generator shares: the duty cycles, or every electrical load
+        self.ipp_loads = DUTY_LOADS + (self.electrical_loads if t["ipp_loads"] == "all" else ())
         self.ipp_rating = t["ipp_generator_rating_W"]
         self.ram = t["cooling_air"] == "ram"
 
