@@ -109,7 +109,8 @@ class PIController(om.ExplicitComponent):
         ar = np.arange(nn)
         self.add_input("y", val=np.zeros(nn), units=uy, desc="measurement")
         self.add_input("y_set", val=np.zeros(nn), units=uy, desc="set point")
-        self.add_input("xi", val=np.zeros(nn), units=uu, desc="integral state")
+        # a dimensionless integral is declared "unitless", as dymos declares its state
+        self.add_input("xi", val=np.zeros(nn), units=uu or "unitless", desc="integral state")
         self._inputs = ["y", "y_set", "xi"]
         if p.Kff != 0.0:
             self.add_input("ff", val=np.zeros(nn), units=self.options["units_ff"],

@@ -1552,14 +1552,21 @@ class Turbofan(om.ExplicitComponent):
             self.add_output(name, val=np.ones(nn), units=units,
                             desc=f"{src} of the {ne} installed engines")
         self._pairs = []
+        of_by_input = {inp: [] for inp in INPUT_NAMES}
         for name in [o[0] for o in self._outputs_list] + [t[0] for t in self._totals]:
             for j, inp in enumerate(INPUT_NAMES):
                 if inp == "thrust_req" and name in NO_THRUST_REQ:
                     continue
                 if name in DEPENDS and inp not in DEPENDS[name]:
                     continue
-                self.declare_partials(name, inp, rows=ar, cols=ar)
+                of_by_input[inp].append(name)
                 self._pairs.append((name, inp, j))
+        # one declaration per input for all the outputs that depend on it (diagonal in the
+        # nodes): OpenMDAO checks a sparsity pattern once per call, and the engine of every
+        # phase's ODE declares some 400 of them
+        for inp, names in of_by_input.items():
+            if names:
+                self.declare_partials(names, inp, rows=ar, cols=ar)
         self._warm = {}
         self._cache = None
 

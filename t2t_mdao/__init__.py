@@ -22,6 +22,15 @@ compare_runs(dirs, out=...)
 
 __version__ = "0.1.0"
 
+import warnings
+
+import openmdao.api  # noqa: E402,F401  (sets OpenMDAO's own warning filters first)
+
+# dymos reads OpenMDAO's deprecated INF_BOUND sentinel when it is imported: filter that one
+# warning after OpenMDAO's filters and before anything imports dymos, so that no command's
+# output starts with it
+warnings.filterwarnings("ignore", message=".*INF_BOUND.*")
+
 from .hx_sizing import build_hx_sizing_problem, load_sizing_case, size_hx  # noqa: E402,F401
 from .problems import build_mission_problem, initialize_mission  # noqa: E402,F401
 from .run import run_case  # noqa: E402,F401

@@ -1,23 +1,27 @@
-"""Consistent initial values of the mission states, by simulation (NUMERICS.md).
+"""Consistent initial values of the mission states, by simulation.
 
 Every exchanger state has a time constant below a second and the loops' reservoirs and
-controllers tens to hundreds of seconds, against collocation segments of about 100 s; the
+controllers tens to hundreds of seconds, against collocation segments of 50-100 s; the
 Gauss-Lobatto collocation does not damp fast modes. So the states must start at
 equilibrium, and the Newton solves of the phases need guesses on the slow manifold *at
 every node*: a guess off it has rates of error/tau, which the collocation interpolation
 amplifies by h/(8 tau).
 
-The guesses come from the model itself, with exact Jacobians from OpenMDAO's total
-derivatives:
+The guesses come from the model itself:
 
-1. **settle** (default, seconds per phase): the ODE at each phase's first instant, flight
-   condition and loads held, driven to its steady state by pseudo-transient continuation
-   (the fuel mass and tank temperature frozen) -- the fixed initial state of the first phase
-   and the guess at every node of every phase;
-2. **march** (``march=True``, minutes; :func:`t2t_mdao.problems.simulate_bdf`): the mission
-   flown segment after segment from there with SciPy's stiff BDF method (L-stable: it damps
-   the fast modes the collocation cannot), the states sampled at every collocation node --
-   an independent check of the collocation.
+1. **settle** (seconds): the ODE at the mission's first instant, flight condition and loads
+   held, driven to its steady state by pseudo-transient continuation with exact Jacobians
+   from OpenMDAO's total derivatives (the fuel mass and tank temperature frozen) -- the
+   fixed initial state of the first phase and its guess at every node;
+2. **from the predecessor** (free): every later phase, just before its Newton solve, at the
+   converged final state of the phase before it at every node (the profile and the loads are
+   continuous across phases, so that state is on the slow manifold of the phase's start).
+   Settling every phase start instead cost 40-50 s per phase and gave no fewer Newton
+   iterations;
+3. **march** (``march=True``, minutes; :func:`t2t_mdao.problems.simulate_bdf`): the mission
+   flown segment after segment from the settled start with SciPy's stiff BDF method
+   (L-stable: it damps the fast modes the collocation cannot), the states sampled at every
+   collocation node -- an independent check of the collocation.
 
 Started on the slow manifold, the phases' Newton solves take few iterations and stay inside
 the fits' validity ranges.
@@ -148,7 +152,7 @@ def _integrate(ode, t_span, x0, t_eval, frozen=None, rtol=1e-6, atol=None):
     return sol
 
 
-def settle(ode, x, frozen, t_phase=0.0, dt0=1.0, growth=2.0, dt_max=1.0e5, tol=1e-8,
+def settle(ode, x, frozen, t_phase=0.0, dt0=10.0, growth=3.0, dt_max=1.0e5, tol=1e-8,
            maxiter=80, scale=None):
     """Steady state of ``ode`` at one instant by pseudo-transient continuation.
 
@@ -156,7 +160,9 @@ def settle(ode, x, frozen, t_phase=0.0, dt0=1.0, growth=2.0, dt_max=1.0e5, tol=1
     success, halved on failure) are a damped Newton method that follows the system's own
     dynamics, so saturating controllers and stiff loops settle where a plain Newton solve
     on the rates may wander; once ``dt`` is large the steps are Newton steps and converge
-    quadratically. Frozen states keep their values.
+    quadratically. Frozen states keep their values. The first step (10 s) is a tenth of the
+    loops' slowest time constants; from the mission start of both thermal cases this settles
+    in 10 evaluations to the same state (1e-12) as 17 from ``dt0=1, growth=2``.
 
     Returns the settled state vector.
     """
@@ -195,15 +201,15 @@ def settle(ode, x, frozen, t_phase=0.0, dt0=1.0, growth=2.0, dt_max=1.0e5, tol=1
                            f"(scaled rate error {np.max(np.abs(f[keep]) / scale[keep]):.3g})")
 
 
-def initial_states(case, thermal, engine_builder, static, x_start, node_times, fuel_guess,
-                   march=False, verbose=False):
-    """States at the mission start (settled) and guesses at every node.
+def initial_states(case, thermal, engine_builder, static, x_start, node_times, march=False,
+                   verbose=False):
+    """States at the mission start (settled) and, with ``march``, at every node.
 
     The first phase's initial state is the steady state of the mission's first instant
-    (:func:`settle`). With ``march=True`` the guesses come from a stiff BDF simulation of the
-    whole mission from there (exact but slow: minutes); otherwise every phase is seeded with
-    the steady state at its own start (settled from the previous one; the fuel mass follows
-    a burn guess) and the phases' Newton solves converge from there.
+    (:func:`settle`); without ``march`` that is all (the later phases are seeded, as they
+    are solved, from the converged end of the phase before: :func:`seed_from_predecessor`).
+    With ``march=True`` the states at every node come from a stiff BDF simulation of the
+    whole mission from there (exact but slow: minutes; :func:`t2t_mdao.problems.simulate_bdf`).
 
     Parameters
     ----------
@@ -211,12 +217,11 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, f
         ``{state: value}`` start of the settle (rough guesses; fuel states exact).
     node_times : dict
         ``{segment name: array of times since the segment start}`` to sample.
-    fuel_guess : callable
-        ``m_fuel(t)`` guess at mission time t (held fixed in each phase's settle).
 
     Returns
     -------
-    dict ``{segment name: {state: array (len(times), *shape)}}``
+    dict ``{segment name: {state: array (len(times), *shape)}}``, the first segment only
+    without ``march``.
     """
     states = mission_states(thermal)
     names = list(states)
@@ -230,15 +235,11 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, f
     scale = np.concatenate([np.full(s, info[n]["defect_ref"] / info[n].get("tau_s", 1.0)
                                     if n in info else 1.0) for n, s in zip(names, sizes)])
     out = {}
-    i_fuel = offs[names.index("m_fuel")]
-    for k, seg in enumerate(case.segments):
+    for k, seg in enumerate(case.segments if march else case.segments[:1]):
         t0 = time.perf_counter()
         times = np.asarray(node_times[seg.name], dtype=float)
         ode = SegmentODE(case, thermal, engine_builder, seg, states, static)
-        if k == 0 or not march:
-            if k > 0:
-                x = x.copy()
-                x[i_fuel] = fuel_guess(seg.t_start)
+        if k == 0:
             x = settle(ode, x, frozen, scale=scale)
         if march:
             vals = _integrate(ode, (0.0, seg.duration), x, times).y.T
@@ -252,6 +253,20 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, f
             print(f"  {seg.name}: initial states in {time.perf_counter() - t0:.1f} s "
                   f"({ode.evaluations} model evaluations)", flush=True)
     return out
+
+
+def seed_from_predecessor(prob, phase_name, previous, states):
+    """Set ``states`` at every node of a phase to the converged final state of the phase
+    before it.
+
+    The mission's signals are continuous across phases, so the end of the previous phase
+    lies on the slow manifold of this phase's start: a guess from which its Newton solve
+    converges in a few full steps (the fast states follow the ramps within the phase).
+    """
+    for name in states:
+        end = prob.get_val(f"traj.phases.{previous}.states:{name}")[-1]
+        cur = prob.get_val(f"traj.phases.{phase_name}.states:{name}")
+        prob.set_val(f"traj.phases.{phase_name}.states:{name}", np.broadcast_to(end, cur.shape))
 
 
 class _HeldTime:

@@ -20,6 +20,7 @@ from t2t_mdao.components.fuel_exergy import FuelExergy
 from t2t_mdao.components.fuel_system import FuelConsumption
 from t2t_mdao.components.segment_profile import SegmentProfile
 from t2t_mdao.components.constants import P_STD, T_STD
+from t2t_mdao.solvers import ErrorBackoffLS, PhaseNewton
 
 #: Descriptions of the duty-cycle signals (column names of the duty tables).
 DUTY_DESC = {
@@ -269,7 +270,7 @@ def phase_grids(case):
     return grids
 
 
-def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
+def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None):
     """The dymos trajectory of a case: one phase per segment, every state linked.
 
     Parameters
@@ -280,6 +281,8 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
         Adds the thermal subsystems, their states and the exchangers' static parameters.
     timeseries : sequence of str
         Extra ODE outputs to add to every phase's timeseries.
+    log : SolveLog, optional
+        Told of every phase solve (iterations, residual, seconds) and line-search back-off.
     """
     sol = case.data["solver"]
     traj = dm.Trajectory()
@@ -303,18 +306,20 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=()):
             phase.add_state(name, rate_source=info["rate_source"], targets=info["targets"],
                             units=info["units"] or "unitless", shape=tuple(info["shape"]),
                             fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"])
-        newton = om.NewtonSolver(solve_subsystems=True, max_sub_solves=sol["newton_maxiter"],
-                                 maxiter=sol["newton_maxiter"],
-                                 atol=sol["newton_atol"], rtol=sol["newton_rtol"],
-                                 stall_limit=5, iprint=-1, err_on_non_converge=True)
+        newton = PhaseNewton(log=log, solve_subsystems=True,
+                             max_sub_solves=sol["newton_maxiter"], maxiter=sol["newton_maxiter"],
+                             atol=sol["newton_atol"], rtol=sol["newton_rtol"],
+                             stall_limit=5, iprint=-1, err_on_non_converge=True)
         if thermal is None:
             newton.linesearch = om.BoundsEnforceLS()
         else:
-            # Newton also moves the explicit outputs of the thermal loops; an iterate where a
-            # component has no physical answer (a negative flow, a temperature beyond the
-            # property fits) is backed off instead of failing the solve
-            newton.linesearch = om.ArmijoGoldsteinLS(maxiter=12, retry_on_analysis_error=True,
-                                                     iprint=-1)
+            # Newton also moves the explicit outputs of the thermal loops: full steps (a
+            # backtracking line search rejects good steps here, t2t_mdao/solvers.py), an
+            # iterate where a component has no physical answer (a negative flow, a
+            # non-positive wall temperature) backed off instead of failing the solve
+            newton.linesearch = ErrorBackoffLS(maxiter=12, retry_on_analysis_error=True,
+                                               iprint=-1)
+            newton.linesearch.log = log
         phase.nonlinear_solver = newton
         phase.linear_solver = om.DirectSolver()
         for name, units in STATIC_PARAMETERS.items():

@@ -372,7 +372,8 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
     with ScratchFile(out_dir / "cases.sql") as scratch, \
             ScratchFile(out_dir / "driver_cases.sql") as driver_sql:
         add_problem_recorder(prob, scratch.path)
-        prob.driver.add_recorder(om.SqliteRecorder(str(driver_sql.path)))
+        prob.driver.add_recorder(om.SqliteRecorder(str(driver_sql.path),
+                                                   record_viewer_data=False))
         for key in ("record_desvars", "record_objectives", "record_constraints"):
             prob.driver.recording_options[key] = True
         # the design, objective and constraints of every evaluation (the whole mission is in

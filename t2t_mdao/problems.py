@@ -13,6 +13,7 @@ from .hx_sizing import load_sizing_case
 from .mission import FUEL_STATES, build_trajectory, phase_grids, turbofan_builder
 from .mission_case import MissionCase, load_mission_case
 from .premission import HXDesignBank, read_hx_sizes
+from .solvers import SolveLog
 from .thermal import HX_IDS, ThermalSystem
 
 
@@ -48,7 +49,8 @@ def build_mission_problem(case, engine_builder=None, name=None):
     prob = om.Problem(name=name, reports=False)
     prob.model.add_subsystem("pre_mission", HXDesignBank(points=points, designs=designs,
                                                          settings=settings))
-    traj = build_trajectory(case, engine_builder or turbofan_builder, thermal=thermal)
+    log = SolveLog()
+    traj = build_trajectory(case, engine_builder or turbofan_builder, thermal=thermal, log=log)
     prob.model.add_subsystem("traj", traj)
     prob.model.connect("pre_mission.m_hx_total", "traj.parameters:m_hx")
     for pname, (_, src, _, _) in (thermal.static_parameters() if thermal else {}).items():
@@ -59,6 +61,7 @@ def build_mission_problem(case, engine_builder=None, name=None):
     prob.case = case
     prob.thermal = thermal
     prob.engine_builder = engine_builder or turbofan_builder
+    prob.solve_log = log  # every phase solve and line-search back-off (t2t_mdao/solvers.py)
     return prob
 
 
@@ -179,28 +182,29 @@ def simulate_bdf(prob, case=None):
     case = case or prob.case
     thermal = prob.thermal
     static, x0, node_times = _thermal_start(prob, case, thermal)
-    m0 = case.data["vehicle"]["m_fuel_initial_kg"]
-    sol = initial_states(case, thermal, prob.engine_builder, static, x0, node_times,
-                         fuel_guess=lambda t: m0 - GUESS_BURN_RATE * t, march=True)
+    sol = initial_states(case, thermal, prob.engine_builder, static, x0, node_times, march=True)
     return {seg.name: (node_times[seg.name], sol[seg.name]) for seg in case.segments}
 
 
 def _initialize_thermal(prob, case, thermal, verbose):
-    """Seed every state at every node from the model's own settled steady states (initial.py)."""
-    from .initial import initial_states
+    """Seed the states: the first phase at the model's settled steady state of the mission
+    start, every later phase, just before it is solved, at the converged end of the phase
+    before it (:func:`~t2t_mdao.initial.seed_from_predecessor`); the fuel states follow the
+    burn guess of :func:`initialize_mission`."""
+    from functools import partial
+
+    from .initial import initial_states, seed_from_predecessor
 
     static, x0, node_times = _thermal_start(prob, case, thermal)
     traj = prob.model.traj
-    v = case.data["vehicle"]
-    m0 = v["m_fuel_initial_kg"]
+    first = case.segments[0]
     sol = initial_states(case, thermal, prob.engine_builder, static, x0, node_times,
-                         fuel_guess=lambda t: m0 - GUESS_BURN_RATE * t, verbose=verbose)
-    for seg in case.segments:
-        phase = getattr(traj.phases, seg.name)
-        times = seg.t_start + node_times[seg.name]
-        burn = {"m_fuel": m0 - GUESS_BURN_RATE * times, "fuel_used_engine": GUESS_BURN_RATE * times,
-                "fuel_used_ipp": 0.0 * times}
-        for name, val in sol[seg.name].items():
-            if name in burn and seg.index > 1:
-                val = burn[name]
-            phase.set_state_val(name, val, time_vals=times)
+                         verbose=verbose)
+    phase = getattr(traj.phases, first.name)
+    times = first.t_start + node_times[first.name]
+    for name, val in sol[first.name].items():
+        phase.set_state_val(name, val, time_vals=times)
+    for prev, seg in zip(case.segments, case.segments[1:]):
+        newton = getattr(traj.phases, seg.name).nonlinear_solver
+        newton.before_solve = partial(seed_from_predecessor, prob, seg.name, prev.name,
+                                      list(thermal.states()))

@@ -138,26 +138,94 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     dict
         The content of ``summary.json``.
     """
-    t0 = time.perf_counter()
+    timer = StepTimer()
     if not isinstance(case, MissionCase):
         case = load_mission_case(case)
     prob = build_mission_problem(case, engine_builder=engine_builder, name=f"t2t_run_{case.name}")
+    prob.solve_log.verbose = verbose
     out_dir = prepare_out_dir(out, default=case.name)
     with ScratchFile(out_dir / "cases.sql") as scratch:
         add_problem_recorder(prob, scratch.path)
         prob.setup()
-        initialize_mission(prob, case)
-        if verbose:
-            print(f"{case.name}: {len(case.segments)} phases set up in "
-                  f"{time.perf_counter() - t0:.1f} s; solving", flush=True)
-        prob.run_model()
-        summary = finish_run(prob, case, out_dir, time.perf_counter() - t0)
-    return write_run_files(out_dir, summary)
+        prob.final_setup()
+        timer.lap("setup")
+        with FloatingPointCounter() as fp:
+            initialize_mission(prob, case)
+            timer.lap("seeding")
+            if verbose:
+                print(f"{case.name}: {len(case.segments)} phases set up in "
+                      f"{timer['setup']:.1f} s, seeded in {timer['seeding']:.1f} s; solving",
+                      flush=True)
+            prob.run_model()
+        timer.lap("solve")
+        summary = finish_run(prob, case, out_dir, timer.total())
+        timer.lap("reports")
+    summary = write_run_files(out_dir, summary, solver=solver_summary(prob, fp.count),
+                              timing=timer)
+    if verbose:
+        print(timer.line(), flush=True)
+    return summary
+
+
+def solver_summary(prob, floating_point_warnings, since=0):
+    """The ``solver`` block of summary.json: every phase solve, Newton iterations,
+    line-search back-offs and the NumPy floating-point warnings of trial points (counted,
+    not printed)."""
+    return {**prob.solve_log.summary(since), "floating_point_warnings": int(floating_point_warnings)}
+
+
+class StepTimer:
+    """Wall time of the consecutive steps of a run (``timing_s`` in summary.json)."""
+
+    def __init__(self):
+        self._t0 = self._last = time.perf_counter()
+        self.steps = {}
+
+    def lap(self, step):
+        """Charge the time since the last lap to ``step`` (accumulating)."""
+        now = time.perf_counter()
+        self.steps[step] = self.steps.get(step, 0.0) + now - self._last
+        self._last = now
+
+    def __getitem__(self, step):
+        return self.steps.get(step, 0.0)
+
+    def total(self):
+        return time.perf_counter() - self._t0
+
+    def as_dict(self):
+        return {**{k: round(v, 3) for k, v in self.steps.items()}, "total": round(self.total(), 3)}
+
+    def line(self):
+        return "timing: " + ", ".join(f"{k} {v:.1f} s" for k, v in self.as_dict().items())
+
+
+class FloatingPointCounter:
+    """Count NumPy floating-point warnings (overflow, invalid, division by zero) instead of
+    printing them: a Newton trial point outside a fit's domain raises them harmlessly."""
+
+    def __init__(self):
+        self.count = 0
+
+    def _call(self, kind, flag):
+        self.count += 1
+
+    def __enter__(self):
+        self._state = np.errstate(all="call")
+        self._old_call = np.seterrcall(self._call)
+        self._state.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        self._state.__exit__(*exc)
+        np.seterrcall(self._old_call)
+        return False
 
 
 def add_problem_recorder(prob, path):
     """Record every output of the problem's final case (``prob.record('final')``)."""
-    prob.add_recorder(om.SqliteRecorder(str(path)))
+    # the N2 is written once, as n2.html (finish_run): the recorder does not store its data
+    prob.add_recorder(om.SqliteRecorder(str(path), record_viewer_data=False))
     prob.recording_options["includes"] = ["*"]
     prob.recording_options["record_inputs"] = False
 
@@ -172,9 +240,22 @@ def finish_run(prob, case, out_dir, wall):
     return summary
 
 
-def write_run_files(out_dir, summary, extra_plots=()):
-    """``summary.json``, the plots and ``report.html`` of a finished run; returns the summary."""
-    atomic_write_json(Path(out_dir) / "summary.json", summary)
+def write_run_files(out_dir, summary, extra_plots=(), solver=None, timing=None):
+    """``summary.json``, the plots and ``report.html`` of a finished run; returns the summary.
+
+    ``solver`` (:func:`solver_summary`) and ``timing`` (a :class:`StepTimer`, charged the
+    plots and report too) are added to the summary when given.
+    """
+    if solver is not None:
+        summary["solver"] = solver
+    out_dir = Path(out_dir)
+    plots = list(extra_plots) + plot_mission(load_final_case(out_dir), out_dir)
+    if timing is not None:
+        timing.lap("reports")
+        summary["timing_s"] = timing.as_dict()
+    atomic_write_json(out_dir / "summary.json", summary)
+    write_report_html(out_dir, summary, plots)
+    return summary
     plots = list(extra_plots) + plot_mission(load_final_case(out_dir), out_dir)
     write_report_html(out_dir, summary, plots)
     return summary
