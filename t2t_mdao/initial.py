@@ -267,17 +267,3 @@ def seed_from_predecessor(prob, phase_name, previous, states):
         end = prob.get_val(f"traj.phases.{previous}.states:{name}")[-1]
         cur = prob.get_val(f"traj.phases.{phase_name}.states:{name}")
         prob.set_val(f"traj.phases.{phase_name}.states:{name}", np.broadcast_to(end, cur.shape))
-
-
-class _HeldTime:
-    """A SegmentODE evaluated at its first instant whatever the integration time."""
-
-    def __init__(self, ode):
-        self._ode = ode
-        self.segment = ode.segment
-
-    def rates(self, t, x):
-        return self._ode.rates(0.0, x)
-
-    def jacobian(self, t, x):
-        return self._ode.jacobian(0.0, x)
