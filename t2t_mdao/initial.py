@@ -161,8 +161,8 @@ def settle(ode, x, frozen, t_phase=0.0, dt0=10.0, growth=3.0, dt_max=1.0e5, tol=
     dynamics, so saturating controllers and stiff loops settle where a plain Newton solve
     on the rates may wander; once ``dt`` is large the steps are Newton steps and converge
     quadratically. Frozen states keep their values. The first step (10 s) is a tenth of the
-    loops' slowest time constants; from the mission start of both thermal cases this settles
-    in 10 evaluations to the same state (1e-12) as 17 from ``dt0=1, growth=2``.
+    loops' slowest time constants; from the mission start of the integrated case this
+    settles in 10 evaluations to the same state (1e-12) as 17 from ``dt0=1, growth=2``.
 
     Returns the settled state vector.
     """
