@@ -44,11 +44,6 @@ from t2t_mdao.thermal import HX_IDS  # noqa: E402
 DESIGN = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]
 
 
-def _iterations(prob, since):
-    recs = prob.solve_log.records[since:]
-    return sum(r[1] for r in recs), len(recs)
-
-
 #: Profile table rows: label -> (file ending, function name), cumulative time.
 PROFILE_ROWS = {
     "phase Newton solves": ("solvers.py", "solve"),
@@ -89,7 +84,7 @@ def bench(path, profile=False):
         if profiler:
             profiler.disable()
         t_run1 = time.perf_counter() - t0
-        n1, _ = _iterations(prob, 0)
+        n1 = prob.solve_log.summary()["newton_iterations"]
         first = list(prob.solve_log.records)
         mark = len(prob.solve_log.records)
         for name in DESIGN:
@@ -97,7 +92,7 @@ def bench(path, profile=False):
         t0 = time.perf_counter()
         prob.run_model()
         t_run2 = time.perf_counter() - t0
-        n2, _ = _iterations(prob, mark)
+        n2 = prob.solve_log.summary(mark)["newton_iterations"]
     final = case.segments[-1].name
     of = [f"traj.{final}.timeseries.fuel_used_engine"]
     if prob.thermal is not None:

@@ -167,11 +167,12 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     return summary
 
 
-def solver_summary(prob, floating_point_warnings, since=0):
+def solver_summary(prob, floating_point_warnings):
     """The ``solver`` block of summary.json: every phase solve, Newton iterations,
     line-search back-offs and the NumPy floating-point warnings of trial points (counted,
     not printed)."""
-    return {**prob.solve_log.summary(since), "floating_point_warnings": int(floating_point_warnings)}
+    return {**prob.solve_log.summary(),
+            "floating_point_warnings": int(floating_point_warnings)}
 
 
 class StepTimer:

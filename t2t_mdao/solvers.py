@@ -2,11 +2,12 @@
 
 :class:`ErrorBackoffLS` is the line search of every thermal phase's Newton solve. The phases
 are solved by Newton with the ODE's own loops converged inside every iteration
-(``solve_subsystems``): measured on the first two segments of the integrated case (cached
-seeds, ``benchmarks/mission.py``), OpenMDAO's ``ArmijoGoldsteinLS`` rejected the full step
-in half of the iterations (two halvings each) and needed 15 Newton iterations and 534 ODE
+(``solve_subsystems``): measured on the first two segments of the integrated case, both
+solves from the same seeds, OpenMDAO's ``ArmijoGoldsteinLS`` rejected the full step in half
+of the iterations (two halvings each) and needed 15 Newton iterations and 534 ODE
 evaluations, where full steps converge the same solution (to 1e-9) in 10 iterations and 328
-evaluations. What a line search is still needed for is an iterate where a component has no
+evaluations. (Over the whole mission: 112 iterations before, 60 with full steps;
+``benchmarks/mission.py`` prints the count.) What a line search is still needed for is an iterate where a component has no
 physical answer (a negative flow, an exchanger wall at a non-positive temperature): that
 evaluation raises ``om.AnalysisError`` and the step is halved, as many times as it takes.
 """

@@ -54,13 +54,15 @@ def _solve(x0, x_min=-np.inf, linesearch=True):
 
 
 def test_full_steps_are_taken_where_the_model_answers():
-    # from x = 3, every step full (the iterations of Newton without a line search), nothing
-    # backed off
-    prob, log = _solve(3.0)
+    # from x = 3.3 the first full step lowers the residual by 6 % only, which Armijo's
+    # sufficient-decrease test (10 %) rejects: every step taken full (the iterations of
+    # Newton without a line search, 6, where Armijo's criterion gives 4), nothing backed off.
+    # The count fails loudly if OpenMDAO stops calling ErrorBackoffLS._stopping_criteria.
+    prob, log = _solve(3.3)
     assert_near_equal(prob.get_val("x"), 2.0, 1e-10)
     assert log.backoffs == 0
     (phase, iterations, residual, seconds, converged), = log.records
-    _, plain = _solve(3.0, linesearch=False)
+    _, plain = _solve(3.3, linesearch=False)
     assert converged and residual < 1e-10 and iterations == plain.records[0][1] > 3
 
 
