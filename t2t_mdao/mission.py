@@ -20,7 +20,7 @@ from t2t_mdao.components.fuel_exergy import FuelExergy
 from t2t_mdao.components.fuel_system import FuelConsumption
 from t2t_mdao.components.segment_profile import SegmentProfile
 from t2t_mdao.components.constants import P_STD, T_STD
-from t2t_mdao.solvers import ErrorBackoffLS, PhaseNewton
+from t2t_mdao.solvers import ErrorBackoffLS, FullStep, PhaseNewton
 
 #: Descriptions of the duty-cycle signals (column names of the duty tables).
 DUTY_DESC = {
@@ -230,8 +230,9 @@ class T2TMissionODE(om.Group):
                                          err_on_non_converge=True)
                 # full (bounded) steps: with the engine's own solver re-converged inside
                 # every iteration, a backtracking line search would judge the step on the
-                # engine's unconverged residuals and halve every step
-                newton.linesearch = om.BoundsEnforceLS(bound_enforcement="vector")
+                # engine's unconverged residuals and halve every step; the iteration
+                # evaluates the model after the step, the step itself need not
+                newton.linesearch = FullStep(bound_enforcement="vector")
                 self.nonlinear_solver = newton
                 self.linear_solver = om.DirectSolver()
         self.add_subsystem("fuel", FuelConsumption(num_nodes=nn), promotes_inputs=["*"])
@@ -306,7 +307,11 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None
             phase.add_state(name, rate_source=info["rate_source"], targets=info["targets"],
                             units=info["units"] or "unitless", shape=tuple(info["shape"]),
                             fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"])
-        newton = PhaseNewton(log=log, solve_subsystems=True,
+        nested = thermal is not None and sol["ode_solver"] == "newton"
+        predictor = ({"sub_solves": sol["predictor_sub_solves"], "atol": sol["predictor_atol"],
+                      "maxiter": sol["predictor_maxiter"]} if nested and sol["predictor"]
+                     else None)
+        newton = PhaseNewton(log=log, predictor=predictor, solve_subsystems=True,
                              max_sub_solves=sol["newton_maxiter"], maxiter=sol["newton_maxiter"],
                              atol=sol["newton_atol"], rtol=sol["newton_rtol"],
                              stall_limit=5, iprint=-1, err_on_non_converge=True)

@@ -80,6 +80,21 @@ MISSION_SCHEMA = {
                             doc="thermal cases: a Newton solve of each ODE's own loops (bleed, "
                                 "offtake, fuel temperature, quasi-steady exchangers) inside "
                                 "every phase iteration ('none': the phase's Newton alone)"),
+        "predictor": Field(bool, True,
+                           doc="thermal cases with ode_solver = 'newton': a predictor stage "
+                               "before each phase's nested solve (t2t_mdao/solvers.py): the "
+                               "loops solved inside its first predictor_sub_solves iterations "
+                               "only, then Newton on the whole phase to predictor_atol"),
+        "predictor_sub_solves": Field(int, 2, lo=0, hi=1000,
+                                      doc="predictor iterations with the ODE's loops solved "
+                                          "inside"),
+        "predictor_atol": Field(float, 1e-6, lo=0.0, hi=1.0, lo_open=True,
+                                doc="residual norm where the predictor hands over to the "
+                                    "nested solve (above the plain Newton norm's round-off, "
+                                    "~5e-8 in the integrated case)"),
+        "predictor_maxiter": Field(int, 20, lo=1, hi=1000,
+                                   doc="predictor iterations before it is given up (the "
+                                       "phase then solved nested from its seeds)"),
     },
 }
 

@@ -1,15 +1,32 @@
 """Nonlinear-solver pieces of the mission's phases.
 
-:class:`ErrorBackoffLS` is the line search of every thermal phase's Newton solve. The phases
-are solved by Newton with the ODE's own loops converged inside every iteration
-(``solve_subsystems``): measured on the first two segments of the integrated case, both
-solves from the same seeds, OpenMDAO's ``ArmijoGoldsteinLS`` rejected the full step in half
-of the iterations (two halvings each) and needed 15 Newton iterations and 534 ODE
-evaluations, where full steps converge the same solution (to 1e-9) in 10 iterations and 328
-evaluations. (Over the whole mission: 112 iterations before, 60 with full steps;
-``benchmarks/mission.py`` prints the count.) What a line search is still needed for is an iterate where a component has no
-physical answer (a negative flow, an exchanger wall at a non-positive temperature): that
-evaluation raises ``om.AnalysisError`` and the step is halved, as many times as it takes.
+A thermal phase is solved by Newton with the ODE's own loops (bleed, offtake, fuel
+temperature, quasi-steady exchangers) converged inside its iterations. Three things keep
+that solve from doing work twice (measured on the first two segments of the integrated
+case, ``benchmarks/mission.py`` prints the whole mission's counts):
+
+* :class:`ErrorBackoffLS`, the phase's line search, takes full Newton steps: OpenMDAO's
+  ``ArmijoGoldsteinLS`` rejected the full step in half of the iterations (two halvings each)
+  and needed 15 Newton iterations and 534 ODE evaluations where full steps converge the same
+  solution (to 1e-9) in 10 iterations and 328 evaluations. A step is halved only where a
+  component has no physical answer (a negative flow, an exchanger wall at a non-positive
+  temperature: ``om.AnalysisError``) or the residual is not finite. It does not evaluate
+  the model before the step (the Newton iteration has just done so).
+* :class:`FullStep`, the line search of the ODE's own Newton, enforces the bounds and does
+  not evaluate at all: the Newton iteration re-solves the explicit components and evaluates
+  the residuals right after it. (``om.BoundsEnforceLS`` evaluates the model before and after
+  every step for its printout: two of the four ODE evaluations of every inner iteration.)
+* :class:`PhaseNewton` solves in two stages. A *predictor* converges the loops inside the
+  first ``sub_solves`` iterations only, then continues as Newton on the whole phase (states
+  and every ODE output at once), until the residual is below ``predictor_atol``; the
+  *corrector* is the nested Newton solve to the phase's tolerance, started there (typically
+  one nested evaluation, zero or one iteration). The corrector is what judges convergence:
+  the tolerance keeps its meaning (the state defects with the ODE's loops closed, not the
+  round-off of the ODE's large outputs, ~5e-8 in the plain Newton norm). A predictor that
+  does not reach its tolerance in ``maxiter`` iterations (or stalls there, or meets a step
+  with no answer after every back-off) is forgotten: the corrector starts from the seeds.
+  On the two segments: 182 evaluations of each exchanger before the three changes, 112 with
+  the two line searches, 78 with the predictor; the same fuel to 1e-11.
 """
 
 import time
@@ -39,11 +56,47 @@ class ErrorBackoffLS(ArmijoGoldsteinLS):
     #: a :class:`SolveLog` counting the back-offs, or None
     log = None
 
+    def _iter_initialize(self):
+        # ArmijoGoldsteinLS._iter_initialize without its first evaluation: the Newton
+        # iteration calling this has just evaluated the residuals at the current point
+        system = self._system()
+        self.alpha = alpha = self.options["alpha"]
+        phi0 = self._iter_get_norm()
+        self._phi0 = phi0 if phi0 != 0.0 else 1.0
+        self._dir_derivative = -self._phi0
+        system._outputs.add_scal_vec(alpha, system._doutputs)
+        self._enforce_bounds(step=system._doutputs, alpha=alpha)
+        try:
+            cache = self._solver_info.save_cache()
+            self._run_apply()
+            return self._line_search_objective()
+        except om.AnalysisError:
+            self._solver_info.restore_cache(cache)
+            if not self.options["retry_on_analysis_error"]:
+                raise
+            self._analysis_error_raised = True
+            return np.nan
+
     def _stopping_criteria(self, fval, method):
         ok = bool(np.isfinite(fval)) and fval <= self.options["growth"] * self._phi0
         if not ok and self.log is not None:
             self.log.backoffs += 1
         return ok
+
+
+class FullStep(om.BoundsEnforceLS):
+    """The full Newton step, bounds enforced (``bound_enforcement``), the model not
+    evaluated: for a Newton solve whose iteration re-solves its subsystems and evaluates
+    the residuals right after the step (``solve_subsystems``)."""
+
+    SOLVER = "LS: full step"
+
+    def _solve(self):
+        system = self._system()
+        self._iter_count = 0
+        system._outputs += system._doutputs
+        if system._has_bounds:
+            self._enforce_bounds(step=system._doutputs, alpha=1.0)
 
 
 class SolveLog:
@@ -58,6 +111,8 @@ class SolveLog:
         self.verbose = verbose
         self.records = []
         self.backoffs = 0
+        #: predictors that failed (their phase solved from its seeds, nested throughout)
+        self.fallbacks = 0
 
     def add(self, phase, iterations, residual, seconds, converged):
         self.records.append((phase, iterations, residual, seconds, converged))
@@ -73,25 +128,58 @@ class SolveLog:
                             "seconds": float(s), "converged": bool(ok)}
                            for p, n, r, s, ok in recs],
                 "newton_iterations": int(sum(r[1] for r in recs)),
-                "line_search_backoffs": int(self.backoffs)}
+                "line_search_backoffs": int(self.backoffs),
+                "predictor_fallbacks": int(self.fallbacks)}
 
 
 class PhaseNewton(om.NewtonSolver):
-    """Newton solve of one mission phase that reports every solve to a :class:`SolveLog`.
+    """Newton solve of one mission phase: an optional predictor stage (module docstring),
+    every solve reported to a :class:`SolveLog`.
 
     Parameters
     ----------
     log : SolveLog or None
+    predictor : dict or None
+        ``{"sub_solves": int, "atol": float, "maxiter": int}``: the predictor's iterations
+        with the subsystems solved inside, the residual norm where it hands over to the
+        nested solve (above the plain Newton norm's round-off floor) and its most
+        iterations. None: the nested solve only.
     **kwargs
-        Options of ``om.NewtonSolver``.
+        Options of ``om.NewtonSolver`` (those of the nested solve).
     """
 
-    def __init__(self, log=None, **kwargs):
+    def __init__(self, log=None, predictor=None, **kwargs):
         super().__init__(**kwargs)
         self.log = log
+        self.predictor = predictor
         #: called once, with no argument, before the next solve (then cleared): how a phase
         #: is seeded from the converged phase before it (t2t_mdao/initial.py)
         self.before_solve = None
+
+    def _predict(self):
+        """Run the predictor stage; return its iterations. One that does not reach its
+        tolerance is undone."""
+        system = self._system()
+        opts = self.options
+        nested = {k: opts[k] for k in ("max_sub_solves", "atol", "maxiter",
+                                       "err_on_non_converge")}
+        start = system._outputs.asarray(copy=True)
+        opts["max_sub_solves"] = self.predictor["sub_solves"]
+        opts["atol"] = atol = max(self.predictor["atol"], nested["atol"])
+        opts["maxiter"] = self.predictor["maxiter"]
+        opts["err_on_non_converge"] = False
+        try:
+            super().solve()
+            ok = system._residuals.get_norm() <= atol or self._iter_count < opts["maxiter"]
+        except om.AnalysisError:
+            ok = False
+        finally:
+            opts.update(nested)
+        if not ok:
+            system._outputs.set_val(start)
+            if self.log is not None:
+                self.log.fallbacks += 1
+        return self._iter_count
 
     def solve(self):
         if self.before_solve is not None:
@@ -99,12 +187,17 @@ class PhaseNewton(om.NewtonSolver):
             seed()
         t0 = time.perf_counter()
         converged = False
+        iterations = 0
         try:
+            if self.predictor is not None and not self._system().under_complex_step:
+                iterations = self._predict()
             super().solve()
+            iterations += self._iter_count
             converged = True
         finally:
             if self.log is not None:
                 system = self._system()
-                self.log.add(system.pathname.rsplit(".", 1)[-1], self._iter_count,
+                self.log.add(system.pathname.rsplit(".", 1)[-1],
+                             iterations + (0 if converged else self._iter_count),
                              float(system._residuals.get_norm()), time.perf_counter() - t0,
                              converged)

@@ -6,7 +6,7 @@ import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
 from t2t_mdao.run import FloatingPointCounter
-from t2t_mdao.solvers import ErrorBackoffLS, PhaseNewton, SolveLog
+from t2t_mdao.solvers import ErrorBackoffLS, FullStep, PhaseNewton, SolveLog
 
 
 class Arctan(om.ImplicitComponent):
@@ -17,21 +17,30 @@ class Arctan(om.ImplicitComponent):
 
     def initialize(self):
         self.options.declare("x_min", default=-np.inf)
+        self.options.declare("lower", default=None, desc="lower bound of x")
+        self.options.declare("power", default=1, desc="residual arctan(x - a**power / 2**p)")
+        self.evaluations = 0
 
     def setup(self):
         self.add_input("a", 2.0)
-        self.add_output("x", 10.0)
+        self.add_output("x", 10.0, lower=self.options["lower"])
         self.declare_partials("x", ["x", "a"])
 
+    def _target(self, a):
+        p = self.options["power"]
+        return a ** p / 2.0 ** (p - 1), p * a ** (p - 1) / 2.0 ** (p - 1)
+
     def apply_nonlinear(self, inputs, outputs, residuals):
+        self.evaluations += 1
         if outputs["x"][0] <= self.options["x_min"]:
             raise om.AnalysisError(f"x = {outputs['x'][0]} has no answer")
-        residuals["x"] = np.arctan(outputs["x"] - inputs["a"])
+        residuals["x"] = np.arctan(outputs["x"] - self._target(inputs["a"])[0])
 
     def linearize(self, inputs, outputs, J):
-        d = 1.0 / (1.0 + (outputs["x"] - inputs["a"]) ** 2)
+        target, slope = self._target(inputs["a"])
+        d = 1.0 / (1.0 + (outputs["x"] - target) ** 2)
         J["x", "x"] = d
-        J["x", "a"] = -d
+        J["x", "a"] = -d * slope
 
 
 def _solve(x0, x_min=-np.inf, linesearch=True):
@@ -85,3 +94,89 @@ def test_floating_point_warnings_are_counted_not_printed(recwarn):
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
     with pytest.warns(RuntimeWarning):  # the usual behaviour is back afterwards
         np.log(np.zeros(1))
+
+
+def test_full_step_enforces_bounds_and_does_not_evaluate():
+    # from x = 3.5 the first step (to 0.31) crosses the bound x >= 1: it stops there, and
+    # Newton converges from 1.0 (within 1.39 of the root); the model is evaluated once per
+    # iteration (the Newton loop's evaluation) and once at the start, where
+    # om.BoundsEnforceLS evaluates it twice more per iteration
+    counts = {}
+    for name, ls in (("full", FullStep), ("bounds", om.BoundsEnforceLS)):
+        prob = om.Problem(reports=False)
+        comp = prob.model.add_subsystem("c", Arctan(lower=1.0), promotes=["*"])
+        newton = prob.model.nonlinear_solver = om.NewtonSolver(
+            solve_subsystems=False, maxiter=30, atol=1e-12, rtol=1e-14, iprint=-1,
+            err_on_non_converge=True)
+        newton.linesearch = ls(bound_enforcement="vector", iprint=-1)
+        prob.model.linear_solver = om.DirectSolver()
+        prob.setup()
+        prob.set_val("x", 3.5)
+        prob.run_model()
+        assert_near_equal(prob.get_val("x"), 2.0, 1e-10)
+        counts[name] = (comp.evaluations, newton._iter_count)
+    evaluations, iterations = counts["full"]
+    assert evaluations == 1 + iterations
+    assert counts["bounds"] == (1 + 3 * iterations, iterations)
+
+
+def test_backoff_line_search_evaluates_once_per_step():
+    # the Newton iteration has evaluated the point the step starts from: the line search
+    # evaluates only the point it steps to
+    prob, log = _solve(3.3)
+    comp = prob.model.c
+    assert comp.evaluations == 1 + 2 * log.records[0][1]
+
+
+def _nested(x0, a0, predictor, power=1):
+    """Outer Newton on ``a`` (``x(a) = 2``) around an inner loop converging ``x`` (Arctan:
+    ``x = a**power / 2**(power - 1)``) with its own Newton, as a phase around its ODE."""
+    prob = om.Problem(reports=False)
+    inner = prob.model.add_subsystem("inner", om.Group(), promotes=["*"])
+    comp = inner.add_subsystem("c", Arctan(power=power), promotes=["*"])
+    inner.nonlinear_solver = om.NewtonSolver(solve_subsystems=False, maxiter=100, atol=1e-13,
+                                             rtol=1e-15, iprint=-1, err_on_non_converge=True)
+    inner.nonlinear_solver.linesearch = om.ArmijoGoldsteinLS(maxiter=40, iprint=-1)
+    inner.linear_solver = om.DirectSolver()
+    prob.model.add_subsystem("outer", om.ExecComp("r = x - 2.0"), promotes=["*"])
+    balance = prob.model.add_subsystem("balance", om.BalanceComp("a", val=a0, rhs_val=0.0),
+                                       promotes=["a"])
+    prob.model.connect("r", "balance.lhs:a")
+    log = SolveLog()
+    newton = PhaseNewton(log=log, predictor=predictor, solve_subsystems=True, maxiter=30,
+                         atol=1e-11, rtol=1e-15, iprint=-1, err_on_non_converge=True)
+    newton.linesearch = ErrorBackoffLS(maxiter=12, iprint=-1)
+    newton.linesearch.log = log
+    prob.model.nonlinear_solver = newton
+    prob.model.linear_solver = om.DirectSolver()
+    prob.setup()
+    prob.set_val("x", x0)
+    prob.run_model()
+    return prob, log, comp
+
+
+def test_predictor_reaches_the_nested_solution_with_fewer_inner_solves():
+    # the loop x = a**2 / 2, the outer equation x = 2: the nested solve re-converges the
+    # loop after each of its 5 outer steps (50 evaluations of the loop); the predictor
+    # converges it once, then takes plain Newton steps on (x, a) together (40)
+    nested = _nested(4.0, 3.0, None, power=2)
+    pred = _nested(4.0, 3.0, {"sub_solves": 1, "atol": 1e-6, "maxiter": 10}, power=2)
+    for prob, log, _ in (nested, pred):
+        assert_near_equal(prob.get_val("a"), 2.0, 1e-12)
+        assert_near_equal(prob.get_val("x"), 2.0, 1e-12)
+        assert log.records[0][4] and log.records[0][2] < 1e-11
+    assert pred[1].fallbacks == 0
+    assert pred[2].evaluations < nested[2].evaluations
+
+
+def test_predictor_that_diverges_is_undone():
+    # from a = 10 the predictor's plain steps (after one nested step, to a = 5.2) go to
+    # a = 2.99, 0.20, 27, -8e3, 2e11: the loop's residual, arctan(x - a**2 / 2), is flat
+    # away from its root and Newton overshoots there. It does not reach its tolerance in 8
+    # iterations, its iterate is forgotten and the nested solve, which re-converges the
+    # loop after every step (a = 5.2, 2.99, 2.16, ...), converges from the seeds
+    prob, log, _ = _nested(50.0, 10.0, {"sub_solves": 1, "atol": 1e-6, "maxiter": 8}, power=2)
+    assert log.fallbacks == 1
+    assert_near_equal(prob.get_val("a"), 2.0, 1e-12)
+    assert_near_equal(prob.get_val("x"), 2.0, 1e-12)
+    assert log.summary()["predictor_fallbacks"] == 1
