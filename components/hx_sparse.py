@@ -29,9 +29,12 @@ class SparsePartials:
         for (of, wrt), terms in self._terms.items():
             rows = np.concatenate([r for _, r, _ in terms.values()])
             cols = np.concatenate([c for _, _, c in terms.values()])
-            pairs, inverse = np.unique(np.stack([rows, cols]), axis=1, return_inverse=True)
-            self._maps[(of, wrt)] = (inverse.ravel(), pairs.shape[1])
-            comp.declare_partials(of, wrt, rows=pairs[0], cols=pairs[1])
+            # the (row, col) pairs in row-major order, as one integer key each (a 1-D unique
+            # is an order of magnitude faster than np.unique(..., axis=1) on the pairs)
+            ncols = int(cols.max()) + 1 if cols.size else 1
+            keys, inverse = np.unique(rows * ncols + cols, return_inverse=True)
+            self._maps[(of, wrt)] = (inverse.ravel(), keys.size)
+            comp.declare_partials(of, wrt, rows=keys // ncols, cols=keys % ncols)
 
     def assemble(self, partials, values):
         """Set every declared partial from ``values[(of, wrt)][tag]`` arrays."""

@@ -223,9 +223,13 @@ def _design_record(design):
 
 
 def _evaluate(prob):
-    """Run the model; return (mass, dP) or None if the model raised AnalysisError."""
+    """Run the model; return (mass, dP) or None if the model raised AnalysisError.
+
+    ``model.run_solve_nonlinear`` rather than ``prob.run_model``: the latter records every
+    system's options in the recorder again at each call (a fifth of a 200-sample DOE's
+    time); the cases themselves are recorded by the caller (``prob.record``)."""
     try:
-        prob.run_model()
+        prob.model.run_solve_nonlinear()
     except om.AnalysisError:
         return None
     return float(prob.get_val("m_hx", units="kg")[0]), np.array(prob.get_val("dP", units="Pa"))

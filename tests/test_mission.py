@@ -67,8 +67,8 @@ def test_thrust_met_or_shortfall_reported(mission):
     assert np.max(prob.get_val("traj.seg02.timeseries.thrust_shortfall")) > 1e4
 
 
-def test_collocation_matches_bdf_simulation(mission):
-    prob, case = mission
+def _bdf_fuel_ratio(prob, case):
+    """Engine fuel of the BDF re-integration of every phase over that of the collocation."""
     sim = prob.model.traj.simulate(method="BDF", atol=1e-9, rtol=1e-9)
     colloc, simulated = 0.0, 0.0
     for seg in case.segments:
@@ -76,7 +76,25 @@ def test_collocation_matches_bdf_simulation(mission):
         s = sim.get_val(f"traj.{seg.name}.timeseries.fuel_used_engine")
         colloc += c[-1, 0] - c[0, 0]
         simulated += s[-1, 0] - s[0, 0]
-    assert abs(simulated / colloc - 1.0) < 1e-3
+    return simulated / colloc
+
+
+def test_collocation_matches_bdf_simulation_short(tmp_path):
+    # the first three segments (acceleration, the transonic climb with its thrust
+    # shortfall, cruise): the default run's check, a quarter of the whole mission's cost
+    from test_thermal_mission import short_case_data
+
+    case = load_mission_case(short_case_data(tmp_path, case="mission.toml"))
+    prob = build_mission_problem(case)
+    prob.setup()
+    initialize_mission(prob, case)
+    prob.run_model()
+    assert abs(_bdf_fuel_ratio(prob, case) - 1.0) < 1e-3
+
+
+@pytest.mark.slow
+def test_collocation_matches_bdf_simulation(mission):
+    assert abs(_bdf_fuel_ratio(*mission) - 1.0) < 1e-3
 
 
 def test_grid_convergence(mission):
