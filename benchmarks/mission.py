@@ -5,9 +5,11 @@ next iterate sees, and the adjoint gradient.
 
 For each case (default: cases/mission.toml, cases/baseline.toml, cases/integrated.toml):
 
-* problem setup, seeding (thermal cases: the steady state of the model at every node of
-  every phase, one vectorized solve) and the first mission solve (cold start), each phase's
-  Newton iterations, the line-search back-offs and the wall of each phase;
+* problem setup, seeding (thermal cases: the steady state of the mission start by
+  pseudo-transient continuation; every later phase is seeded from the converged end of the
+  one before it, inside the solve) and the first mission solve (cold start), each phase's
+  Newton iterations, the line-search back-offs, the predictors given up and the wall of
+  each phase;
 * a warm re-solve after a 1 % change of all 18 HX design variables (``s`` of both sides and
   ``L`` of the six exchangers), from the converged mission;
 * the adjoint (reverse-mode) total derivatives of the final fuel (and, for thermal cases, of
@@ -20,7 +22,8 @@ wall of ``t2t run CASE`` (reports included) is ``summary.json``'s ``timing_s``.
 
 also profiles the first solve (cProfile: its overhead inflates the small calls) and prints
 where the time goes: the exchangers, the engine, the Jacobian factorizations, the
-linearizations, the nested ODE solves and the line search.
+linearizations and the line search's evaluations. The cost's growth with the grid is
+``benchmarks/scaling.py``; the test run's wall time is ``benchmarks/test_suite.py``.
 """
 
 import cProfile
@@ -51,7 +54,7 @@ PROFILE_ROWS = {
     "  turbofan cycle": ("turbofan.py", "evaluate_turbofan"),
     "  sparse LU factorizations (splu)": ("linsolve.py", "splu"),
     "  linearizations (compute_partials)": ("explicitcomponent.py", "_compute_partials_wrapper"),
-    "  line-search trial evaluations": ("backtracking.py", "_single_iteration"),
+    "  line-search evaluations": ("solvers.py", "_iter_initialize"),
 }
 
 
@@ -114,8 +117,9 @@ def bench(path, profile=False):
     print(f"  adjoint d({len(of)} outputs)/d(18 vars) {t_tot:8.2f} s   ({t_tot / t_run1:.2f}; "
           f"{t_tot / t_run2:.2f} of the re-solve), {J.size} entries, "
           f"finite: {bool(np.all(np.isfinite(J)))}")
-    print(f"  line-search back-offs {prob.solve_log.backoffs}, NumPy floating-point warnings "
-          f"of trial points {fp.count}")
+    print(f"  line-search back-offs {prob.solve_log.backoffs}, predictors given up "
+          f"{prob.solve_log.fallbacks}, NumPy floating-point warnings of trial points "
+          f"{fp.count}")
     for name in DESIGN:  # the summary of the case as flown
         prob.set_val(name, prob.get_val(name) / 1.01)
     prob.run_model()

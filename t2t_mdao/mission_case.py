@@ -27,6 +27,9 @@ MISSION_SCHEMA = {
         "profile": Field(str, "data/mission_profile.csv", doc="segment table (T2T-SPEC 2)"),
         "reps_duty": Field(str, "data/reps_duty.csv", doc="REPS duty cycle"),
         "hpeas_duty": Field(str, "data/hpeas_duty.csv", doc="HPEAS duty cycle"),
+        "segments": Field(int, 0, lo=0, hi=1000,
+                          doc="fly only the first N segments of the profile (0: all of them); "
+                              "for quick studies and the benchmarks"),
         "segment_length_s": Field(float, 100.0, lo=5.0, hi=5000.0,
                                   doc="target length of a collocation segment, s"),
         "min_segments": Field(int, 4, lo=1, hi=1000,
@@ -262,6 +265,11 @@ def load_mission_case(case):
     units = {}
     for key in ("reps_duty", "hpeas_duty"):
         units.update(read_duty(resolve_path(m[key], base, f"mission.{key}", where), segments))
+    if m["segments"] > len(segments):
+        raise UserInputError(f"{where}mission.segments = {m['segments']} exceeds the profile's "
+                             f"{len(segments)} segments; allowed 0..{len(segments)}")
+    if m["segments"]:
+        segments = segments[:m["segments"]]
     polar_path = resolve_path(data["vehicle"]["drag_polar"], base, "vehicle.drag_polar", where)
     try:
         polar = read_polar_csv(polar_path)

@@ -79,12 +79,12 @@ def _bdf_fuel_ratio(prob, case):
     return simulated / colloc
 
 
-def test_collocation_matches_bdf_simulation_short(tmp_path):
+def test_collocation_matches_bdf_simulation_short():
     # the first three segments (acceleration, the transonic climb with its thrust
     # shortfall, cruise): the default run's check, a quarter of the whole mission's cost
     from test_thermal_mission import short_case_data
 
-    case = load_mission_case(short_case_data(tmp_path, case="mission.toml"))
+    case = load_mission_case(short_case_data(case="mission.toml"))
     prob = build_mission_problem(case)
     prob.setup()
     initialize_mission(prob, case)

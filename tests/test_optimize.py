@@ -91,12 +91,12 @@ def test_back_off_driver_stops_after_max_failures():
     assert prob.get_val("x")[0] == 0.0 and prob.get_val("f")[0] == 25.0
 
 
-def _short(tmp_path, **optimize):
-    return short_case_data(tmp_path, mission={"segment_length_s": 100.0}, optimize=optimize)
+def _short(**optimize):
+    return short_case_data(mission={"segment_length_s": 100.0}, optimize=optimize)
 
 
-def test_settings_defaults_and_validation(tmp_path):
-    data = _short(tmp_path)
+def test_settings_defaults_and_validation():
+    data = _short()
     case = load_mission_case(data)
     for objective in ("fuel", "exergy"):
         opt = optimize_settings(case, objective=objective)
@@ -108,7 +108,7 @@ def test_settings_defaults_and_validation(tmp_path):
                           ({"dP_min_Pa": 5e4}, "optimize.dP_min_Pa"),
                           ({"optimizer": "COBYLA"}, "optimize.optimizer")):
         with pytest.raises(UserInputError, match=fragment):
-            optimize_settings(load_mission_case(_short(tmp_path, **bad)))
+            optimize_settings(load_mission_case(_short(**bad)))
     # SciPy SLSQP with back-off unless pyOptSparse is there; IPOPT needs pyOptSparse
     driver = make_driver(optimize_settings(case))
     if pyoptsparse_optimizer() is None:
@@ -135,8 +135,8 @@ def test_cli_bad_optimize_field_is_one_line_exit_2(tmp_path, capsys):
     assert not out.exists()
 
 
-def test_optimization_problem_has_18_variables_and_every_constraint(tmp_path):
-    prob = build_optimization_problem(load_mission_case(_short(tmp_path)))
+def test_optimization_problem_has_18_variables_and_every_constraint():
+    prob = build_optimization_problem(load_mission_case(_short()))
     prob.setup()
     prob.final_setup()
     dvs = prob.model.get_design_vars()
@@ -152,7 +152,7 @@ def test_optimization_problem_has_18_variables_and_every_constraint(tmp_path):
 
 def test_shortened_optimization_end_to_end(tmp_path):
     out = tmp_path / "opt"
-    res = optimize_case(_short(tmp_path, maxiter=2), out=out)
+    res = optimize_case(_short(maxiter=2), out=out)
     on_disk = json.loads((out / "optimization.json").read_text())
     assert on_disk == json.loads(json.dumps(res))
     for key in ("objective", "initial", "final", "design", "iterations", "model_evaluations",
@@ -179,11 +179,11 @@ def test_shortened_optimization_end_to_end(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("objective", ["fuel", "exergy"])
-def test_optimization_totals_against_finite_differences(tmp_path, objective):
+def test_optimization_totals_against_finite_differences(objective):
     # objective and every constraint wrt the 18 variables at the start point, central
     # differences with a 1e-3 relative step (the solver noise argument of the mission's
     # totals test): 1e-5 relative to each row's largest entry
-    data = short_case_data(tmp_path, solver={"newton_atol": 1e-9, "newton_rtol": 1e-12},
+    data = short_case_data(solver={"newton_atol": 1e-9, "newton_rtol": 1e-12},
                            mission={"segment_length_s": 100.0}, optimize={"objective": objective})
     case = load_mission_case(data)
     prob = build_optimization_problem(case)

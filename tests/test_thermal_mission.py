@@ -29,15 +29,10 @@ from test_ftms import _balances as ftms_balances
 SHORT_SEGMENTS = 3
 
 
-def short_case_data(tmp_path, case="integrated.toml", **sections):
-    """A thermal case's data with the profile and duty tables cut to their first segments."""
+def short_case_data(case="integrated.toml", **sections):
+    """A case's data flying only the first segments of the profile (``mission.segments``)."""
     data = read_toml(cases_dir() / case)
-    for key, name, extra in (("profile", "mission_profile", 0), ("reps_duty", "reps_duty", 1),
-                             ("hpeas_duty", "hpeas_duty", 1)):
-        lines = (cases_dir() / "data" / f"{name}.csv").read_text().splitlines()
-        short = tmp_path / f"{name}.csv"
-        short.write_text("\n".join(lines[:SHORT_SEGMENTS + 1 + extra]) + "\n")
-        data["mission"][key] = str(short)
+    data["mission"]["segments"] = SHORT_SEGMENTS
     for section, values in sections.items():
         data.setdefault(section, {}).update(values)
     return data
@@ -53,9 +48,8 @@ def _solve(data):
 
 
 @pytest.fixture(scope="module", params=["transient_osf", "original_lumped"])
-def short_mission(request, tmp_path_factory):
-    data = short_case_data(tmp_path_factory.mktemp(request.param),
-                           hx={"model": request.param})
+def short_mission(request):
+    data = short_case_data(hx={"model": request.param})
     return _solve(data)
 
 
@@ -185,7 +179,7 @@ def test_ipp_fuel_counts_in_the_mission_fuel(short_mission):
 
 
 def test_run_writes_thermal_summary_and_plots(tmp_path):
-    data = short_case_data(tmp_path, case="baseline.toml")
+    data = short_case_data(case="baseline.toml")
     out = tmp_path / "run"
     summary = run_case(data, out=out)
     on_disk = json.loads((out / "summary.json").read_text())
@@ -233,10 +227,10 @@ def test_collocation_matches_bdf_simulation(short_mission):
 
 
 @pytest.mark.slow
-def test_grid_convergence(short_mission, tmp_path):
+def test_grid_convergence(short_mission):
     prob, case = short_mission
     m = case.data["mission"]
-    fine, fcase = _solve(short_case_data(tmp_path, hx={"model": case.data["hx"]["model"]},
+    fine, fcase = _solve(short_case_data(hx={"model": case.data["hx"]["model"]},
                                          mission={"segment_length_s": 0.5 * m["segment_length_s"],
                                                   "min_segments": 2 * m["min_segments"]}))
     assert abs(_final_fuel(fine, fcase) - _final_fuel(prob, case)) < 1e-3 * _final_fuel(prob, case)
@@ -248,10 +242,10 @@ def test_grid_convergence(short_mission, tmp_path):
 
 
 @pytest.mark.slow
-def test_total_derivatives_wrt_the_18_hx_variables(tmp_path):
+def test_total_derivatives_wrt_the_18_hx_variables():
     # the derivatives' exactness does not depend on the grid: 100 s segments, on which the
     # perturbed Newton solves reach the 1e-9 tolerance the finite differences need
-    data = short_case_data(tmp_path, solver={"newton_atol": 1e-9, "newton_rtol": 1e-12},
+    data = short_case_data(solver={"newton_atol": 1e-9, "newton_rtol": 1e-12},
                            mission={"segment_length_s": 100.0})
     prob, case = _solve(data)
     final = f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine"
