@@ -152,7 +152,11 @@ def test_optimization_problem_has_18_variables_and_every_constraint():
 
 def test_shortened_optimization_end_to_end(tmp_path):
     out = tmp_path / "opt"
-    res = optimize_case(_short(maxiter=2), out=out)
+    # the first two segments (acceleration, the transonic climb): the files' contract and
+    # the optimizer's first steps, not the optimum
+    data = _short(maxiter=2)
+    data["mission"]["segments"] = 2
+    res = optimize_case(data, out=out)
     on_disk = json.loads((out / "optimization.json").read_text())
     assert on_disk == json.loads(json.dumps(res))
     for key in ("objective", "initial", "final", "design", "iterations", "model_evaluations",
