@@ -26,7 +26,7 @@ case, ``benchmarks/mission.py`` prints the whole mission's counts):
   does not reach its tolerance in ``maxiter`` iterations (or stalls there, or meets a step
   with no answer after every back-off) is forgotten: the corrector starts from the seeds.
   On the two segments: 182 evaluations of each exchanger before the three changes, 112 with
-  the two line searches, 78 with the predictor; the same fuel to 1e-11.
+  the two line searches, 84 with the predictor as well; the same fuel to 1e-11.
 """
 
 import time
@@ -170,7 +170,10 @@ class PhaseNewton(om.NewtonSolver):
         opts["err_on_non_converge"] = False
         try:
             super().solve()
-            ok = system._residuals.get_norm() <= atol or self._iter_count < opts["maxiter"]
+            # converged, or stopped early on rtol or a stall; a non-finite residual also
+            # ends the iterations early
+            norm = system._residuals.get_norm()
+            ok = bool(np.isfinite(norm)) and (norm <= atol or self._iter_count < opts["maxiter"])
         except om.AnalysisError:
             ok = False
         finally:

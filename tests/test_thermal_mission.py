@@ -184,6 +184,9 @@ def test_run_writes_thermal_summary_and_plots(tmp_path):
     summary = run_case(data, out=out)
     on_disk = json.loads((out / "summary.json").read_text())
     assert on_disk["hx_model"] == "original_lumped"
+    # every phase converged, and by its predictor (one given up costs a whole nested solve)
+    assert all(p["converged"] for p in on_disk["solver"]["phases"])
+    assert on_disk["solver"]["predictor_fallbacks"] == 0
     for key in ("fuel_tank", "LCA", "ACA", "cockpit_exit", "IPP_TIT"):
         assert np.isfinite(on_disk["max_K"][key])
     assert 250.0 < summary["max_K"]["LCA"] < 360.0
