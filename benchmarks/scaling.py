@@ -70,20 +70,22 @@ def main():
     ap.add_argument("case", nargs="?", default=str(cases_dir() / "integrated.toml"))
     ap.add_argument("--segments", type=int, default=3,
                     help="first profile segments to fly (0: the whole mission)")
-    ap.add_argument("--lengths", type=float, nargs="+", default=[100.0, 50.0, 25.0],
-                    help="collocation segment lengths, s")
-    ap.add_argument("--axial", type=int, nargs="+", default=[5, 10, 20],
-                    help="axial nodes of each transient exchanger")
+    ap.add_argument("--lengths", type=float, nargs="*", default=[100.0, 50.0, 25.0],
+                    help="collocation segment lengths, s (none: no such table)")
+    ap.add_argument("--axial", type=int, nargs="*", default=[5, 10, 20],
+                    help="axial nodes of each transient exchanger (none: no such table)")
     args = ap.parse_args()
     path = Path(args.case)
-    rows = [(f"{length:g} s", fly(path, args.segments, segment_length_s=length))
-            for length in args.lengths]
-    table(f"{path.name}, first {args.segments or 'all'} segments: collocation segment length",
-          "segment", rows, lambda r: r["nodes"])
-    rows = [(n, fly(path, args.segments, segment_length_s=50.0, n_axial=n))
-            for n in args.axial]
-    table("axial exchanger nodes (50 s segments)", "n_axial", rows,
-          lambda r: r["nodes"] * r["n_axial"])
+    print(f"{path.name}, first {args.segments or 'all'} segments")
+    if args.lengths:
+        rows = [(f"{length:g} s", fly(path, args.segments, segment_length_s=length))
+                for length in args.lengths]
+        table("collocation segment length", "segment", rows, lambda r: r["nodes"])
+    if args.axial:
+        rows = [(n, fly(path, args.segments, segment_length_s=50.0, n_axial=n))
+                for n in args.axial]
+        table("axial exchanger nodes (50 s segments)", "n_axial", rows,
+              lambda r: r["nodes"] * r["n_axial"])
 
 
 if __name__ == "__main__":
