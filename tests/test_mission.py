@@ -1,7 +1,8 @@
 """The 12-segment mission (AVS + PS + REPS/HPEAS): accuracy checks and outputs.
 
 Tolerances: the issue's figures. Collocation against an independent BDF re-integration
-of every phase, and against a grid with twice the segments, both within 0.1 % in fuel;
+of every phase (the first three segments in the default run, all twelve under ``slow``),
+and against a grid with twice the segments, both within 0.1 % in fuel;
 the total derivative against central finite differences to 1e-5 relative, with the Newton
 tolerances tightened so that the differences are not solver noise (a 1 kg step changes the
 fuel by 0.02 kg; Newton's 1e-10 residual is far below that).
@@ -81,7 +82,8 @@ def _bdf_fuel_ratio(prob, case):
 
 def test_collocation_matches_bdf_simulation_short():
     # the first three segments (acceleration, the transonic climb with its thrust
-    # shortfall, cruise): the default run's check, a quarter of the whole mission's cost
+    # shortfall, cruise): the default run's check, under a third of the whole mission's
+    # cost (69 s against 240 s; the whole mission's check is a slow test)
     from test_thermal_mission import short_case_data
 
     case = load_mission_case(short_case_data(case="mission.toml"))

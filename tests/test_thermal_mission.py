@@ -179,6 +179,7 @@ def test_ipp_fuel_counts_in_the_mission_fuel(short_mission):
 
 
 def test_run_writes_thermal_summary_and_plots(tmp_path):
+    # two segments: the files and plots of a thermal run, not the mission's physics
     data = short_case_data(case="baseline.toml", mission={"segments": 2})
     out = tmp_path / "run"
     summary = run_case(data, out=out)
