@@ -257,6 +257,3 @@ def write_run_files(out_dir, summary, extra_plots=(), solver=None, timing=None):
     atomic_write_json(out_dir / "summary.json", summary)
     write_report_html(out_dir, summary, plots)
     return summary
-    plots = list(extra_plots) + plot_mission(load_final_case(out_dir), out_dir)
-    write_report_html(out_dir, summary, plots)
-    return summary
