@@ -37,7 +37,7 @@ Correlations
 import numpy as np
 
 from .hx_thermo import resolve_fluid
-from .osf_correlations import manglik_bergles
+from .osf_correlations import MB_J, blended_power_law
 
 CORRELATIONS = ("manglik_bergles", "gnielinski")
 LOG_VARS = ("Re", "Pr", "alpha", "delta", "gamma", "Dh_L")
@@ -91,8 +91,10 @@ def side_properties(fluids, T, P=None, names=("cp", "mu", "k")):
 
 
 def manglik_bergles_nusselt(Re, Pr, alpha, delta, gamma):
-    """``Nu = j Re Pr**(1/3)`` from the Manglik-Bergles Colburn factor."""
-    _, j, _, dlnj = manglik_bergles(Re, alpha, delta, gamma)
+    """``Nu = j Re Pr**(1/3)`` from the Manglik-Bergles Colburn factor (no friction factor:
+    the rating's hot loop needs ``j`` only)."""
+    log_x = [np.log(Re), np.log(alpha), np.log(delta), np.log(gamma)]
+    j, dlnj = blended_power_law(log_x, MB_J)
     Nu = j * Re * Pr ** (1.0 / 3.0)
     zero = 0.0 * Re
     dlog = {"Re": 1.0 + dlnj[0], "Pr": 1.0 / 3.0 + zero, "alpha": dlnj[1] + zero,

@@ -83,8 +83,27 @@ def cp_polynomial(fluid):
     return b
 
 
+def cp_polynomials(fluids):
+    """The coefficients of several fluids side by side: ``(n_coef, n_fluids)``, each column
+    :func:`cp_polynomial` of one fluid padded with zeros to the highest degree (the padding
+    adds exact zeros, so the values are those of each fluid's own polynomial).
+
+    With it :func:`cp_value` and :func:`enthalpy_change` evaluate all the streams of an
+    exchanger at once on temperatures of shape ``(..., n_fluids)``.
+    """
+    polys = [cp_polynomial(f) for f in fluids]
+    B = np.zeros((max(b.size for b in polys), len(polys)))
+    for x, b in enumerate(polys):
+        B[:b.size, x] = b
+    return B
+
+
 def cp_value(b, T):
-    """``c_p`` and ``d c_p / dT`` from the polynomial coefficients ``b``."""
+    """``c_p`` and ``d c_p / dT`` from the polynomial coefficients ``b``.
+
+    ``b`` is one fluid's ``(n_coef,)`` (:func:`cp_polynomial`) or several fluids'
+    ``(n_coef, n_fluids)`` (:func:`cp_polynomials`, broadcast along the last axis of ``T``).
+    """
     th = T / T_REF
     val = np.zeros_like(th) + b[-1]
     der = np.zeros_like(th)
@@ -94,14 +113,8 @@ def cp_value(b, T):
     return val, der / T_REF
 
 
-def enthalpy_change(b, T_a, T_b):
-    """``h(T_a) - h(T_b)`` in J/kg without cancellation, and its derivatives.
-
-    Returns
-    -------
-    dh, d_dTa, d_dTb : arrays
-        ``d_dTa = c_p(T_a)``, ``d_dTb = -c_p(T_b)``.
-    """
+def enthalpy_difference(b, T_a, T_b):
+    """``h(T_a) - h(T_b)`` in J/kg without cancellation (``b`` as in :func:`cp_value`)."""
     ta, tb = T_a / T_REF, T_b / T_REF
     # sum_i b_i/(i+1) * (ta**(i+1) - tb**(i+1)) / (ta - tb)
     s = np.zeros_like(ta + tb)
@@ -113,8 +126,18 @@ def enthalpy_change(b, T_a, T_b):
             pa = pa * ta
             q = q * tb + pa
         s = s + bi / (i + 1) * q
-    dh = (T_a - T_b) * s
-    return dh, cp_value(b, T_a)[0], -cp_value(b, T_b)[0]
+    return (T_a - T_b) * s
+
+
+def enthalpy_change(b, T_a, T_b):
+    """``h(T_a) - h(T_b)`` in J/kg without cancellation, and its derivatives.
+
+    Returns
+    -------
+    dh, d_dTa, d_dTb : arrays
+        ``d_dTa = c_p(T_a)``, ``d_dTb = -c_p(T_b)``.
+    """
+    return enthalpy_difference(b, T_a, T_b), cp_value(b, T_a)[0], -cp_value(b, T_b)[0]
 
 
 def x_minus_log1p(x):
@@ -131,7 +154,8 @@ def x_minus_log1p(x):
 
 
 def mixing_entropy(b, T_u, T):
-    """Sign-definite ``Phi(T_u, T)`` in J/(kg K) (module docstring) and its derivatives.
+    """Sign-definite ``Phi(T_u, T)`` in J/(kg K) (module docstring) and its derivatives
+    (``b`` as in :func:`cp_value`: one fluid's or several side by side).
 
     Returns
     -------

@@ -75,8 +75,9 @@ import openmdao.api as om
 from .constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from .heat_transfer_correlations import CORRELATIONS, film_coefficient, side_properties
 from .hx_sparse import PartialValues, SparsePartials
-from .hx_thermo import cp_polynomial, cp_value, enthalpy_change, mixing_entropy, resolve_fluid
-from .osf_correlations import manglik_bergles
+from .hx_thermo import (cp_polynomials, cp_value, enthalpy_difference,
+                        mixing_entropy, resolve_fluid)
+from .osf_correlations import MB_F, blended_power_law
 from .thermo import softplus
 
 #: Saturation of the cell exponent G/C (see the module docstring).
@@ -222,7 +223,7 @@ class _HXBase(om.ExplicitComponent):
         if len(self._fl) != 2:
             raise ValueError("fluids must name the (cold, hot) fluids")
         self._dyn = np.array(resolve_dynamic(self._fl, self.options["dynamic"]))
-        self._poly = [cp_polynomial(f) for f in self._fl]
+        self._cp_coefs = cp_polynomials(self._fl)  # both sides at once: (n_coef, 2)
         self.ix = _Indexing(nn, n)
         self.sp = SparsePartials()
         return nn, n
@@ -258,13 +259,13 @@ class _HXBase(om.ExplicitComponent):
             raise om.AnalysisError(f"{self.msginfo}: mass flows must be positive and finite, "
                                    f"got min {np.nanmin(m):.6g} kg/s")
 
-    def _enthalpy_change(self, Ta, Tb):
-        out = [enthalpy_change(b, Ta[..., x], Tb[..., x]) for x, b in enumerate(self._poly)]
-        return tuple(np.stack([o[i] for o in out], axis=-1) for i in range(3))
+    def _enthalpy_difference(self, Ta, Tb):
+        """``h(Ta) - h(Tb)`` of both sides (last axis)."""
+        return enthalpy_difference(self._cp_coefs, Ta, Tb)
 
     def _cp(self, T):
-        out = [cp_value(b, T[..., x]) for x, b in enumerate(self._poly)]
-        return tuple(np.stack([o[i] for o in out], axis=-1) for i in range(2))
+        """``c_p`` and ``d c_p / dT`` of both sides (last axis)."""
+        return cp_value(self._cp_coefs, T)
 
 
 class HXNodeHeatTransfer(_HXBase):
@@ -378,13 +379,18 @@ class HXNodeHeatTransfer(_HXBase):
         Q = np.empty((nn, n, 2), dtype=dtype)
         D = None
         if derivs:
+            # the derivatives with respect to the inlet temperature, the flow and the statics
+            # along one last axis (``names``), so that each cell's chain rule is one array
+            # operation for all of them
             names = ["T_in", "mdot"] + self._statics
+            i_mdot = names.index("mdot")
+            DT = np.zeros((nn, n, 2, len(names)), dtype=dtype)
+            DQ = np.zeros_like(DT)
             D = {"TW": np.zeros((nn, n, 2, n), dtype=dtype),
                  "QW": np.zeros((nn, n, 2, n), dtype=dtype),
-                 "T": {k: np.zeros((nn, n, 2), dtype=dtype) for k in names},
-                 "Q": {k: np.zeros((nn, n, 2), dtype=dtype) for k in names},
                  "Qself": np.zeros((nn, n, 2), dtype=dtype),
                  "Qup": np.zeros((nn, n, 2), dtype=dtype)}
+            qs_k = qs[:, None]
         for j in range(n):
             Tu = Tin if j == 0 else T[:, j - 1]
             if j > 0:
@@ -401,7 +407,7 @@ class HXNodeHeatTransfer(_HXBase):
             X = np.expm1(Neff)
             T_qs = Tw + (Tu - Tw) * E
             Tj = np.where(qs, T_qs, TsF[:, j])
-            dH, cp_a, mcp_b = self._enthalpy_change(Tu, Tj)
+            dH = self._enthalpy_difference(Tu, Tj)
             Q_qs = mdot * dH
             dTw = Tj - Tw
             Q_dyn = C * X * dTw
@@ -409,52 +415,52 @@ class HXNodeHeatTransfer(_HXBase):
             Q[:, j] = np.where(qs, Q_qs, Q_dyn)
             if not derivs:
                 continue
-            # d ln N / d(.) : Tu (plain), others d ln N / d input
-            dlnN = {"Tu": dlnh["T"] - dcpu / cpu, "mdot": (dlnh["mdot"] - 1.0) / mdot,
+            # d ln N / d(Tu) (plain) and d ln N / d(input) of every name (none for T_in)
+            dlnN = {"T_in": 0.0, "mdot": (dlnh["mdot"] - 1.0) / mdot,
                     "eta_0": 1.0 / st["eta_0"], "A_s": 1.0 / st["A_s"]}
             for name in ("A_c", "D_h", "alpha") + (() if self._gn else ("delta", "gamma")):
                 dlnN[name] = dlnh[name] / st[name]
             if self._gn:
                 dlnN["L"] = dlnh["L"] / L
-            dNe = {k: dNeff * N * v for k, v in dlnN.items()}  # d Neff / d(.)
+            NdN = dNeff * N
+            dNe_Tu = NdN * (dlnh["T"] - dcpu / cpu)  # d Neff / d Tu
+            dNe = NdN[..., None] * np.stack([np.broadcast_to(dlnN[k], (nn, 2)) for k in names],
+                                            axis=-1)  # d Neff / d(names)
             # --- quasi-steady cell ---
-            a = E - (Tu - Tw) * E * dNe["Tu"]  # dT/dTu
+            a = E - (Tu - Tw) * E * dNe_Tu  # dT/dTu
             bw = 1.0 - E  # dT/dTw
-            qu, qT = mdot * cp_a, mdot * mcp_b  # dQ/dTu (direct), dQ/dT
+            qu, qT = mdot * cpu, -mdot * self._cp(Tj)[0]  # dQ/dTu (direct), dQ/dT
             # --- dynamic cell ---
-            dQ_dTu_dyn = (mdot * dcpu * X + C * (X + 1.0) * dNe["Tu"]) * dTw
+            dQ_dTu_dyn = (mdot * dcpu * X + C * (X + 1.0) * dNe_Tu) * dTw
             if j == 0:
-                dTu = {k: np.zeros((nn, 2), dtype=dtype) for k in D["T"]}
-                dTu["T_in"] = np.ones((nn, 2), dtype=dtype)
+                dTu = np.zeros((nn, 2, len(names)), dtype=dtype)
+                dTu[..., 0] = 1.0
                 dTuW = np.zeros((nn, 2, n), dtype=dtype)
             else:
-                dTu = {k: v[:, j - 1] * qs for k, v in D["T"].items()}
+                dTu = DT[:, j - 1] * qs_k
                 dTuW = D["TW"][:, j - 1] * qs[:, None]
             # chain (meaningful on quasi-steady sides; dynamic sides masked below)
-            dTj = {k: a * v for k, v in dTu.items()}
-            direct_T = {"mdot": -(Tu - Tw) * E * dNe["mdot"]}
-            for name in self._statics:
-                direct_T[name] = -(Tu - Tw) * E * dNe[name]
-            for k, v in direct_T.items():
-                dTj[k] = dTj[k] + v
+            dTj = a[..., None] * dTu - ((Tu - Tw) * E)[..., None] * dNe
             dTjW = a[:, :, None] * dTuW
             dTjW[:, :, j] += bw
-            dQj = {k: qu * dTu[k] + qT * dTj[k] for k in dTu}
-            dQj["mdot"] = dQj["mdot"] + dH
+            dQj = qu[..., None] * dTu + qT[..., None] * dTj
+            dQj[..., i_mdot] += dH
             dQjW = (qu[:, :, None] * dTuW + qT[:, :, None] * dTjW)
             # dynamic-side values
-            dQd = {"mdot": (cpu * X + C * (X + 1.0) * dNe["mdot"]) * dTw,
-                   "T_in": dQ_dTu_dyn if j == 0 else 0.0 * dTw}
-            for name in self._statics:
-                dQd[name] = C * (X + 1.0) * dNe[name] * dTw
-            for k in D["T"]:
-                D["T"][k][:, j] = np.where(qs, dTj[k], 0.0)
-                D["Q"][k][:, j] = np.where(qs, dQj[k], dQd[k])
+            dQd = (C * (X + 1.0) * dTw)[..., None] * dNe
+            dQd[..., i_mdot] += cpu * X * dTw
+            if j == 0:
+                dQd[..., 0] = dQ_dTu_dyn
+            DT[:, j] = np.where(qs_k, dTj, 0.0)
+            DQ[:, j] = np.where(qs_k, dQj, dQd)
             D["TW"][:, j] = dTjW * qs[:, None]
             D["QW"][:, j] = dQjW * qs[:, None]
             D["QW"][:, j, :, j] += np.where(dyn, -C * X, 0.0)
             D["Qself"][:, j] = C * X
             D["Qup"][:, j] = dQ_dTu_dyn
+        if derivs:
+            D["T"] = {k: DT[..., i] for i, k in enumerate(names)}
+            D["Q"] = {k: DQ[..., i] for i, k in enumerate(names)}
         return T, Q, D
 
     def compute(self, inputs, outputs):
@@ -556,7 +562,8 @@ class HXStorageRates(_HXBase):
         TF = ix.flow(inputs["T_fluid"])
         QF = ix.flow(inputs["Q_wall"])
         Tu = ix.upwind(TF, inputs["T_in"])
-        dH, cpu, mcp = self._enthalpy_change(Tu, TF)
+        dH = self._enthalpy_difference(Tu, TF)
+        cpu = self._cp(Tu)[0]
         cp, dcp = self._cp(TF)
         mf = inputs["m_fluid"]
         cap = mf * cp / n
@@ -670,7 +677,8 @@ class HXOperatingPressureDrop(_HXBase):
         props = side_properties(self._fl, TF, names=("mu",))
         mu, dmu, _ = props["mu"]
         Re = mdot[:, None, :] * st["D_h"] / (st["A_c"] * mu)
-        f, _, dlnf, _ = manglik_bergles(Re, st["alpha"], st["delta"], st["gamma"])
+        f, dlnf = blended_power_law([np.log(Re), np.log(st["alpha"]), np.log(st["delta"]),
+                                     np.log(st["gamma"])], MB_F)
         G2 = (mdot / st["A_c"]) ** 2
         K = 2.0 * f * (L / n) * G2[:, None, :] / st["D_h"]
         dtype = K.dtype
@@ -914,8 +922,7 @@ class HXEntropyGeneration(_HXBase):
         Tu = ix.upwind(TF, inputs["T_in"])
         Pu = ix.upwind(PF, inputs["P_in"])
         m = inputs["mdot"][:, None, :]
-        out = [mixing_entropy(b, Tu[..., x], TF[..., x]) for x, b in enumerate(self._poly)]
-        phi, phi_u, phi_T = (np.stack([o[i] for o in out], axis=-1) for i in range(3))
+        phi, phi_u, phi_T = mixing_entropy(self._cp_coefs, Tu, TF)
         t = {}
         # fluid thermal
         t["fl"] = {"val": m * phi, ("T_fluid", "self"): m * phi_T, ("T_fluid", "up"): m * phi_u,

@@ -345,7 +345,8 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None
     for name, (_, _, shape, units) in statics.items():
         traj.add_parameter(name, units=units, shape=shape, opt=False, static_target=True)
     states = list(FUEL_STATES) + list(thermal.states() if thermal else ())
-    traj.link_phases(names, vars=states, connected=True)
+    if len(names) > 1:  # `[mission] segments = 1` flies one phase: nothing to link
+        traj.link_phases(names, vars=states, connected=True)
     return traj
 
 

@@ -1,6 +1,28 @@
 """Shared test helpers (importable from every test module: pytest puts tests/ on the path)."""
 
+import json
+
 import openmdao.api as om
+
+from t2t_mdao.data import cases_dir, read_design_points
+
+#: The shipped per-HX global optima (``t2t size-hx --method global``, seed 0), the
+#: exchangers of every thermal case; ``test_hx_sizing_study`` checks that a fresh global
+#: sizing still gives them.
+SHIPPED_SIZES = cases_dir() / "data" / "hx_sizes_global.json"
+
+
+def shipped_global_designs():
+    """``{hx id: hx_sizing.json record of the global method}`` of the shipped sizes."""
+    return {hx_id: entry["global"] for hx_id, entry in
+            json.loads(SHIPPED_SIZES.read_text()).items()}
+
+
+def shipped_global_geometry(hx_id):
+    """The rating geometry (``sized_geometry``) of one shipped global optimum."""
+    from t2t_mdao.hx_transient_study import sized_geometry
+
+    return sized_geometry(read_design_points()[hx_id], shipped_global_designs()[hx_id]["design"])
 
 
 def component_problem(comp, **values):

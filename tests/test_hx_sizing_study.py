@@ -8,6 +8,7 @@ import pytest
 
 from t2t_mdao import size_hx
 from t2t_mdao.hx_sizing import load_sizing_case, run_global, run_local
+from helpers import shipped_global_designs
 
 POINTS, BOUNDS, SETTINGS = load_sizing_case()
 HX_IDS = list(POINTS)
@@ -60,6 +61,18 @@ def test_three_seeds_agree(study, hx_id):
     _, res = study
     masses = np.array([r["mass_kg"] for r in res[hx_id]["global"].values()])
     assert np.ptp(masses) / masses.min() < 0.01
+
+
+@pytest.mark.parametrize("hx_id", HX_IDS)
+def test_shipped_sizes_are_todays_global_optima(study, hx_id):
+    # cases/data/hx_sizes_global.json (the exchangers of every thermal case and of the
+    # rating tests) is what `t2t size-hx --method global` gives today: same mass and
+    # design to 1e-6 relative (both SLSQP runs stop at 1e-9)
+    _, res = study
+    fresh, shipped = res[hx_id]["global"][0], shipped_global_designs()[hx_id]
+    assert fresh["mass_kg"] == pytest.approx(shipped["mass_kg"], rel=1e-6)
+    for key, value in shipped["design"].items():
+        assert fresh["design"][key] == pytest.approx(value, rel=1e-6), key
 
 
 def test_global_explores_many_starts(study):

@@ -12,13 +12,14 @@ from t2t_mdao.components.heat_transfer_correlations import (film_coefficient,
                                                             gnielinski_nusselt,
                                                             laminar_nusselt_rectangular,
                                                             manglik_bergles_nusselt)
-from t2t_mdao.components.hx_thermo import (cp_polynomial, enthalpy_change, mixing_entropy,
-                                           x_minus_log1p)
+from t2t_mdao.components.hx_thermo import (cp_polynomial, cp_polynomials, cp_value,
+                                           enthalpy_change, mixing_entropy, x_minus_log1p)
 from t2t_mdao.components.hx_transient import (STATIC_INPUTS, TransientOSFHX, ZeroRates,
                                               default_dynamic, transient_hx_states,
                                               transient_hx_steady_state)
 from t2t_mdao.data import read_design_points
-from t2t_mdao.hx_transient_study import global_sizing_geometry, hx_time_constants
+from t2t_mdao.hx_transient_study import hx_time_constants
+from helpers import shipped_global_geometry
 
 POINTS = read_design_points()
 HX_IDS = list(POINTS)
@@ -127,8 +128,8 @@ def _random_state(prob, rng, nn, n, fluids, T_in=(280.0, 330.0), mdot=(3.0, 1.5)
 
 @pytest.fixture(scope="module")
 def sized():
-    """Geometry of the six exchangers from the global sizing (spec 7.4), ~12 s."""
-    return {hx_id: global_sizing_geometry(hx_id)[2] for hx_id in HX_IDS}
+    """Geometry of the six exchangers at their shipped global optima (spec 7.4)."""
+    return {hx_id: shipped_global_geometry(hx_id) for hx_id in HX_IDS}
 
 
 # ------------------------------------------------------------------------------------------
@@ -249,6 +250,25 @@ def test_thermo_helpers_match_fluid_functions(name):
     Tu = T + 1e-6
     assert np.all(mixing_entropy(b, Tu, T)[0] > 0.0)
     assert np.all(mixing_entropy(b, T - 1e-6, T)[0] > 0.0)
+
+
+def test_side_by_side_polynomials_equal_each_fluids_own():
+    # cp_polynomials pads the liquids' linear c_p with zeros to air's degree 4: c_p, its
+    # slope and the enthalpy difference of all three streams at once are bit for bit those
+    # of each fluid's own polynomial
+    names = ("air", "pao", "jp8")
+    B = cp_polynomials(names)
+    assert B.shape == (5, 3)
+    T = np.linspace(250.0, 400.0, 12)[:, None] + np.array([0.0, 3.0, 7.0])
+    Tb = T + 2.5
+    cp, dcp = cp_value(B, T)
+    dh, cpa, mcpb = enthalpy_change(B, T, Tb)
+    for x, name in enumerate(names):
+        b = cp_polynomial(name)
+        for got, ref in zip((cp[:, x], dcp[:, x]), cp_value(b, T[:, x])):
+            assert np.array_equal(got, ref), name
+        for got, ref in zip((dh[:, x], cpa[:, x], mcpb[:, x]), enthalpy_change(b, T[:, x], Tb[:, x])):
+            assert np.array_equal(got, ref), name
 
 
 def test_x_minus_log1p_is_accurate_across_the_series_switch():

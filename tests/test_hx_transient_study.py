@@ -10,15 +10,15 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from t2t_mdao.components.hx_transient import transient_hx_steady_state
 from t2t_mdao.data import read_design_points
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.hx_transient_study import (SmoothRampInputs, global_sizing_geometry,
-                                         run_single_hx_study)
+from t2t_mdao.hx_transient_study import SmoothRampInputs, run_single_hx_study
+from helpers import shipped_global_geometry
 
 POINTS = read_design_points()
 
 
 @pytest.fixture(scope="module")
 def geometry_1():
-    return global_sizing_geometry("1")[2]
+    return shipped_global_geometry("1")
 
 
 @pytest.fixture(scope="module")

@@ -1,16 +1,19 @@
 """The 12-segment mission (AVS + PS + REPS/HPEAS): accuracy checks and outputs.
 
 Tolerances: the issue's figures. Collocation against an independent BDF re-integration
-of every phase (the first three segments in the default run, all twelve under ``slow``),
-and against a grid with twice the segments, both within 0.1 % in fuel;
+of every phase, and against a grid with twice the segments, both within 0.1 % in fuel;
 the total derivative against central finite differences to 1e-5 relative, with the Newton
 tolerances tightened so that the differences are not solver noise (a 1 kg step changes the
-fuel by 0.02 kg; Newton's 1e-10 residual is far below that).
+fuel by 0.02 kg; Newton's 1e-10 residual is far below that). The default run checks the
+accuracy on the first three segments (acceleration, the transonic climb with its thrust
+shortfall, cruise) and the outputs on the whole mission, written once by ``run_case``; the
+accuracy checks of all twelve segments are ``slow``.
 """
 
 import json
 
 import numpy as np
+import openmdao.api as om
 import pytest
 
 from t2t_mdao.casefile import read_toml
@@ -20,15 +23,17 @@ from t2t_mdao.problems import build_mission_problem, initialize_mission
 from t2t_mdao.run import run_case
 
 CASE = cases_dir() / "mission.toml"
+SHORT_SEGMENTS = 3
 
 
-def _solved(overrides=None, complex_step=False):
+def _solved(overrides=None, segments=0):
     data = read_toml(CASE)
+    data["mission"]["segments"] = segments
     for section, values in (overrides or {}).items():
         data.setdefault(section, {}).update(values)
     case = load_mission_case(data)
     prob = build_mission_problem(case)
-    prob.setup(force_alloc_complex=complex_step)
+    prob.setup()
     initialize_mission(prob, case)
     prob.run_model()
     return prob, case
@@ -39,8 +44,25 @@ def _fuel(prob, case):
 
 
 @pytest.fixture(scope="module")
-def mission():
-    return _solved()
+def run(tmp_path_factory):
+    """``t2t run cases/mission.toml``: its output folder, summary and the recorded final
+    case (``get_val`` like a problem's), with the case it flew."""
+    out = tmp_path_factory.mktemp("mission") / "run"
+    summary = run_case(CASE, out=out)
+    final = om.CaseReader(str(out / "cases.sql")).get_case("final")
+    return out, summary, final, load_mission_case(CASE)
+
+
+@pytest.fixture(scope="module")
+def mission(run):
+    """The whole mission's final case and the case."""
+    return run[2], run[3]
+
+
+@pytest.fixture(scope="module")
+def short_mission():
+    """The first three segments, solved."""
+    return _solved(segments=SHORT_SEGMENTS)
 
 
 def test_engine_fuel_in_range(mission):
@@ -68,9 +90,9 @@ def test_thrust_met_or_shortfall_reported(mission):
     assert np.max(prob.get_val("traj.seg02.timeseries.thrust_shortfall")) > 1e4
 
 
-def _bdf_fuel_ratio(prob, case):
+def _bdf_fuel_ratio(prob, case, tol):
     """Engine fuel of the BDF re-integration of every phase over that of the collocation."""
-    sim = prob.model.traj.simulate(method="BDF", atol=1e-9, rtol=1e-9)
+    sim = prob.model.traj.simulate(method="BDF", atol=tol, rtol=tol)
     colloc, simulated = 0.0, 0.0
     for seg in case.segments:
         c = prob.get_val(f"traj.{seg.name}.timeseries.fuel_used_engine")
@@ -80,33 +102,36 @@ def _bdf_fuel_ratio(prob, case):
     return simulated / colloc
 
 
-def test_collocation_matches_bdf_simulation_short():
-    # the first three segments (acceleration, the transonic climb with its thrust
-    # shortfall, cruise): the default run's check, under a third of the whole mission's
-    # cost (69 s against 240 s; the whole mission's check is a slow test)
-    from test_thermal_mission import short_case_data
-
-    case = load_mission_case(short_case_data(case="mission.toml"))
-    prob = build_mission_problem(case)
-    prob.setup()
-    initialize_mission(prob, case)
-    prob.run_model()
-    assert abs(_bdf_fuel_ratio(prob, case) - 1.0) < 1e-3
+def test_collocation_matches_bdf_simulation_short(short_mission):
+    # BDF tolerances of 1e-7: the fuel ratio moves by 5e-7 between 1e-7 and 1e-9 (measured
+    # 2.6076e-4 against 2.6030e-4 from 1), 2,000 times below the 1e-3 it is checked to, at
+    # 60 % of the cost
+    assert abs(_bdf_fuel_ratio(*short_mission, tol=1e-7) - 1.0) < 1e-3
 
 
 @pytest.mark.slow
-def test_collocation_matches_bdf_simulation(mission):
-    assert abs(_bdf_fuel_ratio(*mission) - 1.0) < 1e-3
+def test_collocation_matches_bdf_simulation():
+    assert abs(_bdf_fuel_ratio(*_solved(), tol=1e-9) - 1.0) < 1e-3
 
 
-def test_grid_convergence(mission):
-    prob, case = mission
-    fine, fine_case = _solved({"mission": {"segment_length_s": 50.0, "min_segments": 8}})
+def _grid_convergence(prob, case, segments):
+    fine, fine_case = _solved({"mission": {"segment_length_s": 50.0, "min_segments": 8}},
+                              segments=segments)
     assert abs(_fuel(fine, fine_case) / _fuel(prob, case) - 1.0) < 1e-3
 
 
+def test_grid_convergence_short(short_mission):
+    _grid_convergence(*short_mission, segments=SHORT_SEGMENTS)
+
+
+@pytest.mark.slow
+def test_grid_convergence(mission):
+    _grid_convergence(*mission, segments=0)
+
+
 def test_total_derivative_against_finite_differences():
-    prob, case = _solved({"solver": {"newton_atol": 1e-10, "newton_rtol": 1e-12}})
+    prob, case = _solved({"solver": {"newton_atol": 1e-10, "newton_rtol": 1e-12}},
+                         segments=SHORT_SEGMENTS)
     of = f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine"
     data = prob.check_totals(of=[of], wrt=["traj.parameters:m_empty_payload"], method="fd",
                              form="central", step=1.0, out_stream=None)
@@ -115,9 +140,8 @@ def test_total_derivative_against_finite_differences():
         assert entry["J_fwd"][-1, 0] > 0.0  # heavier vehicle burns more fuel
 
 
-def test_run_case_writes_outputs(tmp_path):
-    out = tmp_path / "run"
-    summary = run_case(CASE, out=out)
+def test_run_case_writes_outputs(run):
+    out, summary, final, _ = run
     data = json.loads((out / "summary.json").read_text())
     assert data == json.loads(json.dumps(summary))
     for key in ("case", "mission_duration_s", "fuel_total_kg", "fuel_engine_kg", "fuel_ipp_kg",
@@ -127,11 +151,9 @@ def test_run_case_writes_outputs(tmp_path):
     for name in ("n2.html", "cases.sql", "report.html", "altitude.png", "mach.png", "thrust.png",
                  "fuel_flow.png", "fuel_used.png"):
         assert (out / name).is_file(), name
-    import openmdao.api as om
-
-    final = om.CaseReader(str(out / "cases.sql")).get_case("final")
-    t = final.get_val("traj.seg12.timeseries.time")
-    assert t[-1, 0] == pytest.approx(7700.0)
+    assert final.get_val("traj.seg12.timeseries.time")[-1, 0] == pytest.approx(7700.0)
+    assert data["fuel_engine_kg"] == pytest.approx(
+        final.get_val("traj.seg12.timeseries.fuel_used_engine", units="kg")[-1, 0], rel=1e-12)
 
 
 def _series(prob, case, name, units=None):
@@ -156,12 +178,13 @@ def test_exergy_destruction_of_the_propulsion_and_the_airframe(mission):
     assert np.all(_series(prob, case, "H_star_over_LHV") == 1.0)
 
 
-def test_fixed_dead_state_and_surrogate_fuel_exergy(mission):
+def test_fixed_dead_state_and_surrogate_fuel_exergy(short_mission):
     # the options change the exergy accounting, not the flight: same fuel to round-off;
     # surrogate H* within a few percent of the LHV (the original: within 2 %); destruction
     # against 298.15 K = (298.15 / T_amb) x the local-ambient figure of the same entropy
-    prob, case = mission
-    alt, acase = _solved({"mission": {"dead_state": "fixed", "fuel_exergy": "surrogate"}})
+    prob, case = short_mission
+    alt, acase = _solved({"mission": {"dead_state": "fixed", "fuel_exergy": "surrogate"}},
+                         segments=SHORT_SEGMENTS)
     assert abs(_fuel(alt, acase) - _fuel(prob, case)) < 1e-9 * _fuel(prob, case)
     ratio = _series(alt, acase, "H_star_over_LHV")
     assert np.all((ratio > 1.0) & (ratio < 1.05)), (ratio.min(), ratio.max())

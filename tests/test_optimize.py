@@ -1,6 +1,6 @@
 """`t2t optimize`: settings, the back-off driver, a shortened end-to-end optimization.
 
-The default run optimizes the first three mission segments for two SLSQP iterations (the
+The default run optimizes the first mission segment for two SLSQP iterations (the
 machinery end to end: design variables, adjoint totals, constraints, recorders, outputs);
 the full 12-segment optimizations of both objectives, their second start points and the
 finite-difference check of the optimization's totals are ``slow``.
@@ -152,10 +152,10 @@ def test_optimization_problem_has_18_variables_and_every_constraint():
 
 def test_shortened_optimization_end_to_end(tmp_path):
     out = tmp_path / "opt"
-    # the first two segments (acceleration, the transonic climb): the files' contract and
+    # the first segment (the acceleration from Mach 0, one phase): the files' contract and
     # the optimizer's first steps, not the optimum
     data = _short(maxiter=2)
-    data["mission"]["segments"] = 2
+    data["mission"]["segments"] = 1
     res = optimize_case(data, out=out)
     on_disk = json.loads((out / "optimization.json").read_text())
     assert on_disk == json.loads(json.dumps(res))

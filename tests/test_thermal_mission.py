@@ -1,8 +1,9 @@
 """The complete tip-to-tail model in the mission: APTMS + FTMS + six exchangers + engines.
 
-A short mission (the first three segments of the profile: acceleration, climb to 35 kft,
-cruise; 1,000 s) flown with each exchanger model keeps the default run in minutes; the
-12-segment cases are exercised by the ``slow`` tests and ``t2t run``.
+A short mission (the first two segments of the profile: the acceleration from Mach 0 and the
+transonic climb from 1,000 ft to 35 kft, 483 s) flown with each exchanger model keeps the
+default run in minutes; the 12-segment cases are exercised by the ``slow`` tests and
+``t2t run``.
 
 Tolerances: the loop energy balances at every collocation node to 1e-6 relative (the
 issue's figure; the components close them to round-off, ~1e-12); entropy generation of
@@ -26,7 +27,7 @@ from t2t_mdao.thermal import HX_IDS
 from test_aptms import _balances as aptms_balances
 from test_ftms import _balances as ftms_balances
 
-SHORT_SEGMENTS = 3
+SHORT_SEGMENTS = 2
 
 
 def short_case_data(case="integrated.toml", **sections):
@@ -179,7 +180,9 @@ def test_ipp_fuel_counts_in_the_mission_fuel(short_mission):
 
 
 def test_run_writes_thermal_summary_and_plots(tmp_path):
-    # two segments: the files and plots of a thermal run, not the mission's physics
+    # two segments: the files and plots of a thermal run, not the mission's physics (the
+    # climb of the second: at the first one's constant altitude W_mech is zero and the
+    # fuel's exergy all counted destroyed, so that fuel_in > total would not hold)
     data = short_case_data(case="baseline.toml", mission={"segments": 2})
     out = tmp_path / "run"
     summary = run_case(data, out=out)
