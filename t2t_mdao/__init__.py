@@ -30,6 +30,10 @@ import openmdao.api  # noqa: E402,F401  (sets OpenMDAO's own warning filters fir
 # warning after OpenMDAO's filters and before anything imports dymos, so that no command's
 # output starts with it
 warnings.filterwarnings("ignore", message=".*INF_BOUND.*")
+# every mission phase is solved by its own Newton solver, so OpenMDAO's relevance graph
+# treats the phases (and, with them, the model) as atomic for derivatives: by design, and
+# said at the set-up of every optimization in a 14-line warning
+warnings.filterwarnings("ignore", message=".*nonlinear solver that computes gradients")
 
 from .hx_sizing import build_hx_sizing_problem, load_sizing_case, size_hx  # noqa: E402,F401
 from .problems import build_mission_problem, initialize_mission  # noqa: E402,F401
