@@ -214,9 +214,11 @@ class LumpedHX(om.ExplicitComponent):
                                 tags=self._tags(s))
         # sparsity from the structure of the derivative dictionaries (dry run at defaults)
         self._sp = SparsePartials()
+        self._wrt = {}  # (out, part, x, key) -> input name, for compute_partials
         for out, part, x, keys in self._output_terms(self._evaluate(defaults, derivs=True)[1]):
             for key in keys:
                 wrt, rows, cols = self._index(out, part, x, key)
+                self._wrt[out, part, x, key] = wrt
                 self._sp.add(out, wrt, f"{part}{x}{key}", rows, cols)
         self._sp.declare(self)
 
@@ -429,7 +431,7 @@ class LumpedHX(om.ExplicitComponent):
         vals = PartialValues()
         for out, part, x, keys in self._output_terms(D):
             for key in keys:
-                wrt = self._index(out, part, x, key)[0]
+                wrt = self._wrt[out, part, x, key]
                 if out in ("T_out", "dP", "Q", "Sgen_dP"):
                     v = D[{"T_out": "To", "dP": "dP", "Q": "Q", "Sgen_dP": "s_fr"}[out]][x][key]
                 elif out == "dP_P_in":
