@@ -91,8 +91,9 @@ def side_properties(fluids, T, P=None, names=("cp", "mu", "k")):
 
 
 def manglik_bergles_nusselt(Re, Pr, alpha, delta, gamma):
-    """``Nu = j Re Pr**(1/3)`` from the Manglik-Bergles Colburn factor (no friction factor:
-    the rating's hot loop needs ``j`` only)."""
+    """``Nu = j Re Pr**(1/3)`` from the Manglik-Bergles Colburn factor (``j`` only: the
+    exchanger models' cell-by-cell heat transfer calls this at every cell, and their
+    pressure drop evaluates the friction factor on its own)."""
     log_x = [np.log(Re), np.log(alpha), np.log(delta), np.log(gamma)]
     j, dlnj = blended_power_law(log_x, MB_J)
     Nu = j * Re * Pr ** (1.0 / 3.0)

@@ -383,7 +383,7 @@ class HXNodeHeatTransfer(_HXBase):
             # along one last axis (``names``), so that each cell's chain rule is one array
             # operation for all of them
             names = ["T_in", "mdot"] + self._statics
-            i_mdot = names.index("mdot")
+            i_in, i_mdot = names.index("T_in"), names.index("mdot")
             DT = np.zeros((nn, n, 2, len(names)), dtype=dtype)
             DQ = np.zeros_like(DT)
             D = {"TW": np.zeros((nn, n, 2, n), dtype=dtype),
@@ -434,7 +434,7 @@ class HXNodeHeatTransfer(_HXBase):
             dQ_dTu_dyn = (mdot * dcpu * X + C * (X + 1.0) * dNe_Tu) * dTw
             if j == 0:
                 dTu = np.zeros((nn, 2, len(names)), dtype=dtype)
-                dTu[..., 0] = 1.0
+                dTu[..., i_in] = 1.0
                 dTuW = np.zeros((nn, 2, n), dtype=dtype)
             else:
                 dTu = DT[:, j - 1] * qs_k
@@ -450,7 +450,7 @@ class HXNodeHeatTransfer(_HXBase):
             dQd = (C * (X + 1.0) * dTw)[..., None] * dNe
             dQd[..., i_mdot] += cpu * X * dTw
             if j == 0:
-                dQd[..., 0] = dQ_dTu_dyn
+                dQd[..., i_in] = dQ_dTu_dyn
             DT[:, j] = np.where(qs_k, dTj, 0.0)
             DQ[:, j] = np.where(qs_k, dQj, dQd)
             D["TW"][:, j] = dTjW * qs[:, None]
