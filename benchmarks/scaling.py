@@ -28,12 +28,10 @@ from t2t_mdao.problems import build_mission_problem, initialize_mission  # noqa:
 from t2t_mdao.run import FloatingPointCounter  # noqa: E402
 
 
-def fly(path, segments, **mission_overrides):
-    """Set up, seed and solve one grid; return its figures."""
+def fly(path, segments, segment_length_s, n_axial=None):
+    """Set up, seed and solve one grid (``n_axial`` None: the case's); return its figures."""
     data = read_toml(path)
-    data["mission"]["segments"] = segments
-    n_axial = mission_overrides.pop("n_axial", None)
-    data["mission"].update(mission_overrides)
+    data["mission"].update(segments=segments, segment_length_s=segment_length_s)
     if n_axial is not None:
         data.setdefault("thermal", {})["n_axial"] = n_axial
     case = load_mission_case(data)
@@ -78,11 +76,11 @@ def main():
     path = Path(args.case)
     print(f"{path.name}, first {args.segments or 'all'} segments")
     if args.lengths:
-        rows = [(f"{length:g} s", fly(path, args.segments, segment_length_s=length))
+        rows = [(f"{length:g} s", fly(path, args.segments, length))
                 for length in args.lengths]
         table("collocation segment length", "segment", rows, lambda r: r["nodes"])
     if args.axial:
-        rows = [(n, fly(path, args.segments, segment_length_s=50.0, n_axial=n))
+        rows = [(n, fly(path, args.segments, 50.0, n_axial=n))
                 for n in args.axial]
         table("axial exchanger nodes (50 s segments)", "n_axial", rows,
               lambda r: r["nodes"] * r["n_axial"])
