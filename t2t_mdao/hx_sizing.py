@@ -38,7 +38,7 @@ from .casefile import Field, read_toml, resolve_path, validate
 from .data import SIZING_VARIABLES, DesignPoint, SizingBounds, cases_dir, read_bounds, read_design_points
 from .drivers import make_optimizer_driver
 from .errors import UserInputError
-from .output import ScratchFile, atomic_write_json, prepare_out_dir
+from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
 
 METHODS = ("local", "global")
 
@@ -265,7 +265,7 @@ def _setup(prob, settings, recorder_path, n2_path):
     prob.driver = make_optimizer_driver(maxiter=settings.local_maxiter, tol=settings.local_tol)
     # the N2 is written as HTML beside the recorder; leaving it out of the recorder saves
     # re-recording the model structure at every multistart
-    rec = om.SqliteRecorder(str(recorder_path), record_viewer_data=False)
+    rec = Recorder(str(recorder_path), record_viewer_data=False)
     prob.driver.add_recorder(rec)
     prob.driver.recording_options["includes"] = ["*"]
     prob.add_recorder(rec)

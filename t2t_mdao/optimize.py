@@ -29,7 +29,7 @@ from .casefile import Field, validate
 from .drivers import make_optimizer_driver, pyoptsparse_optimizer
 from .errors import UserInputError
 from .mission_case import MissionCase, load_mission_case
-from .output import ScratchFile, atomic_write_json, prepare_out_dir
+from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
 from .premission import HX_DESIGN_VARIABLES
 from .problems import MISSION_LIMITS, build_mission_problem, initialize_mission
 from .run import add_problem_recorder, finish_run, write_run_files
@@ -372,8 +372,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
     with ScratchFile(out_dir / "cases.sql") as scratch, \
             ScratchFile(out_dir / "driver_cases.sql") as driver_sql:
         add_problem_recorder(prob, scratch.path)
-        prob.driver.add_recorder(om.SqliteRecorder(str(driver_sql.path),
-                                                   record_viewer_data=False))
+        prob.driver.add_recorder(Recorder(str(driver_sql.path), record_viewer_data=False))
         for key in ("record_desvars", "record_objectives", "record_constraints"):
             prob.driver.recording_options[key] = True
         # the design, objective and constraints of every evaluation (the whole mission is in

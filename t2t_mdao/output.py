@@ -4,9 +4,14 @@ import json
 import os
 import shutil
 import tempfile
+from collections import defaultdict
+from itertools import chain
 from pathlib import Path
 
 import numpy as np
+import openmdao.api as om
+from openmdao.core.driver import Driver
+from openmdao.core.system import System
 
 #: Where runs write by default, relative to the current folder.
 REPORTS_DIR = Path("reports")
@@ -75,3 +80,55 @@ class ScratchFile:
     def __exit__(self, *exc):
         self.finish()
         return False
+
+
+class Recorder(om.SqliteRecorder):
+    """``om.SqliteRecorder`` whose start-up lists the model's variables in linear time.
+
+    At start-up the recorder stores every variable in execution order. OpenMDAO builds that
+    list (``System._get_vars_exec_order``) by testing every variable against every
+    component's path: components x variables string tests, 21 s of the integrated case's
+    2,600 components (py-spy on ``t2t run cases/integrated.toml``). This class gives the
+    same list from one pass that groups the variables by their component. The files it
+    writes are those of ``om.SqliteRecorder``; ``tests/test_output.py`` checks the list
+    against OpenMDAO's own, so an OpenMDAO upgrade that changes it fails there.
+    """
+
+    def startup(self, recording_requester, comm=None):
+        system = _recorded_system(recording_requester)
+        # an instance attribute shadows the method for this one call
+        system._get_vars_exec_order = lambda **kw: vars_exec_order(system, **kw)
+        try:
+            super().startup(recording_requester, comm)
+        finally:
+            del system._get_vars_exec_order
+
+
+def _recorded_system(requester):
+    """The system whose variables a recorder attached to ``requester`` lists."""
+    if isinstance(requester, om.Problem):
+        return requester.model
+    if isinstance(requester, Driver):
+        return requester._problem().model
+    if isinstance(requester, System):
+        return requester
+    return requester._system()  # a solver
+
+
+def vars_exec_order(system, inputs=False, outputs=False, variables=None, local=False):
+    """Variable names of ``system`` in execution order, as ``System._get_vars_exec_order``.
+
+    Each component's variables in their declaration order (real inputs, real outputs,
+    discrete inputs, discrete outputs), the components in execution order. A variable name
+    cannot hold a dot, so its component is the path before its last dot.
+    """
+    if local or variables is not None or not system._subsystems_allprocs:
+        return type(system)._get_vars_exec_order(system, inputs=inputs, outputs=outputs,
+                                                 variables=variables, local=local)
+    kinds = [k for k, wanted in (("input", inputs), ("output", outputs)) if wanted]
+    names = chain(*(system._var_allprocs_abs2meta[k] for k in kinds),
+                  *(system._var_allprocs_discrete[k] for k in kinds))
+    owned = defaultdict(list)
+    for name in names:
+        owned[name.rpartition(".")[0]].append(name)
+    return [name for path in system._allprocs_exec_order() for name in owned.get(path, ())]

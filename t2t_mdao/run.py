@@ -7,7 +7,7 @@ import numpy as np
 import openmdao.api as om
 
 from .mission_case import MissionCase, load_mission_case
-from .output import ScratchFile, atomic_write_json, prepare_out_dir
+from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
 from .problems import build_mission_problem, initialize_mission
 from .reports import load_final_case, plot_mission, write_report_html
 from .thermal import HX_IDS
@@ -226,7 +226,7 @@ class FloatingPointCounter:
 def add_problem_recorder(prob, path):
     """Record every output of the problem's final case (``prob.record('final')``)."""
     # the N2 is written once, as n2.html (finish_run): the recorder does not store its data
-    prob.add_recorder(om.SqliteRecorder(str(path), record_viewer_data=False))
+    prob.add_recorder(Recorder(str(path), record_viewer_data=False))
     prob.recording_options["includes"] = ["*"]
     prob.recording_options["record_inputs"] = False
 

@@ -16,6 +16,11 @@ case, ``benchmarks/mission.py`` prints the whole mission's counts):
   not evaluate at all: the Newton iteration re-solves the explicit components and evaluates
   the residuals right after it. (``om.BoundsEnforceLS`` evaluates the model before and after
   every step for its printout: two of the four ODE evaluations of every inner iteration.)
+* :class:`PhaseNewton` does not evaluate the model again at the point its line search has
+  just evaluated (``om.NewtonSolver`` evaluates after every iteration, sub-solve or not):
+  the same iterates, one phase evaluation fewer per iteration without sub-solves (8
+  evaluations fewer in the 13 Newton iterations of the first two segments of the integrated
+  case, the same fuel to the last bit).
 * :class:`PhaseNewton` solves in two stages. A *predictor* converges the loops inside the
   first ``sub_solves`` iterations only, then continues as Newton on the whole phase (states
   and every ODE output at once), until the residual is below ``predictor_atol``; the
@@ -55,6 +60,20 @@ class ErrorBackoffLS(ArmijoGoldsteinLS):
 
     #: a :class:`SolveLog` counting the back-offs, or None
     log = None
+    #: True while the system's residuals are those of its present outputs: the search's last
+    #: evaluation succeeded and the outputs have not moved since (read by PhaseNewton)
+    evaluated = False
+
+    def _run_apply(self):
+        self.evaluated = False
+        super()._run_apply()
+        self.evaluated = True
+
+    def _single_iteration(self):
+        # a back-off: the outputs have just moved (its sub-solve, if any, may fail before
+        # the evaluation)
+        self.evaluated = False
+        super()._single_iteration()
 
     def _iter_initialize(self):
         # ArmijoGoldsteinLS._iter_initialize without its first evaluation: the Newton
@@ -155,6 +174,31 @@ class PhaseNewton(om.NewtonSolver):
         #: called once, with no argument, before the next solve (then cleared): how a phase
         #: is seeded from the converged phase before it (t2t_mdao/initial.py)
         self.before_solve = None
+        #: the residuals are those of the present outputs (see _single_iteration)
+        self._residuals_current = False
+        #: model evaluations skipped that way (for the tests)
+        self.skipped_evaluations = 0
+
+    def _single_iteration(self):
+        # om.NewtonSolver evaluates the model after every iteration. When the line search
+        # has just evaluated it at the accepted step and no sub-solve followed, that second
+        # evaluation repeats the first exactly (same outputs, same inputs): it is skipped.
+        system = self._system()
+        subsolve = (self.options["solve_subsystems"] and not system.under_complex_step
+                    and self._iter_count < self.options["max_sub_solves"])
+        ls = self.linesearch
+        if isinstance(ls, ErrorBackoffLS):
+            ls.evaluated = False
+        super()._single_iteration()
+        self._residuals_current = (isinstance(ls, ErrorBackoffLS) and ls.evaluated
+                                   and not subsolve and not system.under_complex_step)
+
+    def _run_apply(self):
+        if self._residuals_current:
+            self._residuals_current = False
+            self.skipped_evaluations += 1
+            return
+        super()._run_apply()
 
     def _predict(self):
         """Run the predictor stage; return its iterations. One that does not reach its
@@ -185,6 +229,7 @@ class PhaseNewton(om.NewtonSolver):
         return self._iter_count
 
     def solve(self):
+        self._residuals_current = False
         if self.before_solve is not None:
             seed, self.before_solve = self.before_solve, None
             seed()

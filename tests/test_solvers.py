@@ -120,12 +120,32 @@ def test_full_step_enforces_bounds_and_does_not_evaluate():
     assert counts["bounds"] == (1 + 3 * iterations, iterations)
 
 
-def test_backoff_line_search_evaluates_once_per_step():
+def test_each_newton_step_is_evaluated_once():
     # the Newton iteration has evaluated the point the step starts from: the line search
-    # evaluates only the point it steps to
+    # evaluates only the point it steps to, and PhaseNewton does not evaluate that point
+    # again (om.NewtonSolver would: 1 + 2 per iteration). The same iterates as without the
+    # skip: the solution to round-off and the iteration count of the plain Newton solve.
     prob, log = _solve(3.3)
-    comp = prob.model.c
-    assert comp.evaluations == 1 + 2 * log.records[0][1]
+    comp, newton = prob.model.c, prob.model.nonlinear_solver
+    iterations = log.records[0][1]
+    assert comp.evaluations == 1 + iterations
+    assert newton.skipped_evaluations == iterations
+    _, plain = _solve(3.3, linesearch=False)
+    assert iterations == plain.records[0][1]
+    assert_near_equal(prob.get_val("x"), 2.0, 1e-12)
+
+
+def test_a_backed_off_step_is_evaluated_where_it_ends():
+    # from x = 3.5 the first step lands where the model has no answer and is halved: the
+    # residuals Newton judges are those of the halved step (the same iterations as before
+    # the skip: it only removes evaluations that repeat one just made)
+    prob, log = _solve(3.5, x_min=1.0)
+    newton = prob.model.nonlinear_solver
+    assert log.backoffs > 0 and newton.skipped_evaluations == log.records[0][1]
+    assert_near_equal(prob.get_val("x"), 2.0, 1e-10)
+    norm = log.records[0][2]
+    prob.model.run_apply_nonlinear()  # a fresh evaluation gives the residual Newton judged
+    assert prob.model._residuals.get_norm() == pytest.approx(norm, rel=1e-12, abs=1e-300)
 
 
 def _nested(x0, a0, predictor, power=1):
