@@ -8,7 +8,8 @@ settings, start at the individually optimized exchangers). Beside each: the orig
 Simulink optimization (T2T-SPEC 9): 863 mission simulations in 12 days for the fuel problem,
 422 in 3 days for the exergy problem; printed as the original's time over this run's wall
 time. Model and gradient times are also given as ratios to the first (cold) mission solve
-at the start point, measured in the same run.
+at the start point, measured in the same run, and each evaluation's and gradient's wall time
+(optimization.json's ``evaluations`` and ``gradients``).
 """
 
 import argparse
@@ -49,6 +50,10 @@ def main():
         print(f"  start-point mission solve {t1:.1f} s (1.00); model evaluations "
               f"{res['model_time_s']:.1f} s ({res['model_time_s'] / t1:.2f}), gradients "
               f"{res['gradient_time_s']:.1f} s ({res['gradient_time_s'] / t1:.2f})")
+        print("  per evaluation, s (Newton iterations): " + ", ".join(
+            f"{e['seconds']:.1f} ({e['newton_iterations']})" for e in res["evaluations"]))
+        print("  per gradient, s: " + ", ".join(f"{g['seconds']:.1f}" for g in res["gradients"]))
+        print("  timing_s: " + json.dumps(res["timing_s"]))
         print(f"  original (Simulink): {sims} simulations, {days:g} days = "
               f"{days * 86400 / wall:.0f} x this wall time")
         print("  " + json.dumps(res["design"]))

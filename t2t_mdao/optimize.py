@@ -18,7 +18,10 @@ that cannot be sized): the model returns to its last converged state and the opt
 a penalized objective there, so its line search shortens the step.
 """
 
+import contextlib
+import io
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -32,7 +35,8 @@ from .mission_case import MissionCase, load_mission_case
 from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
 from .premission import HX_DESIGN_VARIABLES
 from .problems import MISSION_LIMITS, build_mission_problem, initialize_mission
-from .run import add_problem_recorder, finish_run, write_run_files
+from .run import (FloatingPointCounter, StepTimer, add_problem_recorder, finish_run,
+                  write_run_files)
 from .thermal import HX_IDS
 
 OBJECTIVES = ("fuel", "exergy")
@@ -361,59 +365,76 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         The content of ``optimization.json``; the run's ``summary.json`` at the optimum,
         the problem and driver recorders, plots and ``report.html`` are written too.
     """
-    t0 = time.perf_counter()
+    timer = StepTimer()
     if not isinstance(case, MissionCase):
         case = load_mission_case(case)
     opt = optimize_settings(case, objective=objective, start=start, maxiter=maxiter)
     prob = build_optimization_problem(case, opt)
     prob.driver = make_driver(opt)
     obj_name, obj_units, _ = OBJECTIVE_OUTPUTS[opt["objective"]]
+    cons = constraint_bounds(prob, opt)
+    progress = OptimizationProgress(prob, opt["objective"], cons,
+                                    stream=sys.stdout if verbose else None)
     out_dir = prepare_out_dir(out, default=case.name)
     with ScratchFile(out_dir / "cases.sql") as scratch, \
-            ScratchFile(out_dir / "driver_cases.sql") as driver_sql:
+            ScratchFile(out_dir / "driver_cases.sql") as driver_sql, \
+            FloatingPointCounter() as fp:
         add_problem_recorder(prob, scratch.path)
-        prob.driver.add_recorder(Recorder(str(driver_sql.path), record_viewer_data=False))
-        for key in ("record_desvars", "record_objectives", "record_constraints"):
+        prob.driver.add_recorder(Recorder(str(driver_sql.path), record_viewer_data=False,
+                                          on_iteration=progress.evaluation,
+                                          on_derivatives=progress.gradient))
+        # the design, objective, constraints and gradients of every evaluation (the whole
+        # mission is in the problem recorder's final case)
+        for key in ("record_desvars", "record_objectives", "record_constraints",
+                    "record_derivatives"):
             prob.driver.recording_options[key] = True
-        # the design, objective and constraints of every evaluation (the whole mission is in
-        # the problem recorder's final case)
         prob.driver.recording_options["includes"] = []
         prob.setup(mode="rev")
+        prob.final_setup()
+        timer.lap("setup")
         if opt["start"] == "center":
             start_designs, resized = center_start(case, opt), []
         else:
             start_designs, resized = individual_start(case, opt)
         _set_start(prob, start_designs)
         initialize_mission(prob, case)
-        t_start = time.perf_counter()
+        timer.lap("seeding")
         prob.run_model()
-        start_solve = time.perf_counter() - t_start
+        timer.lap("solve")
+        start_solve = timer["solve"]
         initial = float(prob.get_val(obj_name, units=obj_units)[0])
         start_design = design_values(prob)
         if verbose:
             print(f"{case.name}: start {opt['start']}, {opt['objective']} = {initial:.6g} "
-                  f"{obj_units} ({time.perf_counter() - t0:.1f} s); optimizing", flush=True)
+                  f"{obj_units} ({timer.total():.1f} s); optimizing", flush=True)
         message = ""
+        progress.start()
         try:
-            prob.run_driver()
+            # SciPy's driver prints its own verdict ("Optimization FAILED." ...), which the
+            # summary line gives as `message`: the progress lines go to the stream saved above
+            with contextlib.redirect_stdout(io.StringIO()):
+                prob.run_driver()
             res = getattr(prob.driver, "_scipy_optimize_result", None)
             message = str(getattr(res, "message", "")) if res is not None else ""
         except om.AnalysisError as exc:
             message = f"stopped: the model could not be evaluated ({exc})"
             if hasattr(prob.driver, "restore_last_good"):
                 prob.driver.restore_last_good()
-        cons = constraint_bounds(prob, opt)
+        timer.lap("solve")
+        timer.move(sum(g["seconds"] for g in progress.gradients), "solve", "derivatives")
         # the summary is that of the optimizer's final design, solved once more
         prob.run_model()
+        timer.lap("solve")
         final = float(prob.get_val(obj_name, units=obj_units)[0])
         violation = max_violation(_constraint_values(prob, cons), cons)
+        # model_evaluations: the missions the driver evaluated, as its recorder saw them
+        # (driver.result.model_evals also counts its run of the post-optimization components)
         result = prob.driver.result
         res = getattr(prob.driver, "_scipy_optimize_result", None)
         iterations = int(getattr(res, "nit", result.iter_count)) if res is not None \
             else int(result.iter_count)
         success = bool(result.success) and violation <= 1e-6 and not message.startswith("stopped")
-        wall = time.perf_counter() - t0
-        summary = finish_run(prob, case, out_dir, wall)
+        summary = finish_run(prob, case, out_dir, timer.total())
     optimization = {
         "objective": opt["objective"], "objective_units": obj_units,
         "initial": initial, "final": final,
@@ -422,7 +443,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         "start_resized_hx": resized, "design": design_values(prob),
         "bounds": {"s_mm": list(opt["bounds"]["s"]), "L_m": list(opt["bounds"]["L"])},
         "constraints": {name: list(b) for name, b in cons.items()},
-        "iterations": iterations, "model_evaluations": int(result.model_evals),
+        "iterations": iterations, "model_evaluations": len(progress.evaluations),
         "gradient_evaluations": int(result.deriv_evals),
         "model_time_s": float(result.model_time), "gradient_time_s": float(result.deriv_time),
         "start_solve_s": start_solve,
@@ -430,12 +451,79 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         "success": success, "message": message, "max_constraint_violation": violation,
         "driver": type(prob.driver).__name__,
         "optimizer": prob.driver.options["optimizer"],
-        "wall_s": wall,
+        "evaluations": progress.evaluations, "gradients": progress.gradients,
+        "floating_point_warnings": int(fp.count),
     }
-    atomic_write_json(out_dir / "optimization.json", optimization)
     plots = [plot_convergence(out_dir / "driver_cases.sql", opt["objective"], cons, out_dir)]
-    write_run_files(out_dir, summary, extra_plots=plots)
+    write_run_files(out_dir, summary, extra_plots=plots, timing=timer)
+    optimization["timing_s"] = summary["timing_s"]
+    optimization["wall_s"] = timer.total()
+    atomic_write_json(out_dir / "optimization.json", optimization)
+    if verbose:
+        print(timer.line(), flush=True)
     return optimization
+
+
+class OptimizationProgress:
+    """Every model evaluation and gradient of an optimization, as the driver's recorder
+    reports them: a record each (``evaluations`` and ``gradients`` of optimization.json) and,
+    given a ``stream``, one progress line each.
+
+    An evaluation's record: the objective and the largest constraint violation (None where
+    the model could not be evaluated: the driver backs off), the Newton iterations,
+    line-search back-offs and predictor fallbacks of its phase solves, its wall time and
+    whether every phase converged. A gradient ends an optimizer iteration: its line gives
+    the iterate's objective and violation, and the gradient's wall time.
+    """
+
+    def __init__(self, prob, objective, cons, stream=None):
+        self.prob, self.cons, self.stream = prob, cons, stream
+        self.objective = objective
+        self.obj_name, self.obj_units, _ = OBJECTIVE_OUTPUTS[objective]
+        self.evaluations, self.gradients = [], []
+        self.start()
+
+    def start(self):
+        """Start counting from here (the driver's first evaluation)."""
+        log = self.prob.solve_log
+        self._mark = (time.perf_counter(), len(log.records), log.backoffs, log.fallbacks)
+
+    def _since_mark(self):
+        t, n, backoffs, fallbacks = self._mark
+        log = self.prob.solve_log
+        self.start()
+        return time.perf_counter() - t, log.records[n:], log.backoffs - backoffs, \
+            log.fallbacks - fallbacks
+
+    def _point(self):
+        obj = float(self.prob.get_val(self.obj_name, units=self.obj_units)[0])
+        return obj, max_violation(_constraint_values(self.prob, self.cons), self.cons)
+
+    def _print(self, line):
+        if self.stream is not None:
+            print(line, file=self.stream, flush=True)
+
+    def evaluation(self):
+        seconds, records, backoffs, fallbacks = self._since_mark()
+        converged = all(r[4] for r in records)
+        obj, viol = self._point() if converged else (None, None)
+        self.evaluations.append({
+            "objective": obj, "max_constraint_violation": viol,
+            "newton_iterations": int(sum(r[1] for r in records)),
+            "line_search_backoffs": int(backoffs), "predictor_fallbacks": int(fallbacks),
+            "converged": bool(converged), "seconds": seconds})
+        k = len(self.evaluations)
+        what = (f"{self.objective} {obj:.6g} {self.obj_units}, max violation {viol:.2e}"
+                if converged else "not converged: backed off")
+        self._print(f"  evaluation {k}: {what}, {self.evaluations[-1]['newton_iterations']} "
+                    f"Newton iterations, {seconds:.1f} s")
+
+    def gradient(self):
+        seconds, _, _, _ = self._since_mark()
+        obj, viol = self._point()
+        self.gradients.append({"after_evaluation": len(self.evaluations), "seconds": seconds})
+        self._print(f"  iteration {len(self.gradients)}: {self.objective} {obj:.6g} "
+                    f"{self.obj_units}, max violation {viol:.2e}, gradient {seconds:.1f} s")
 
 
 def load_optimization(run_dir):

@@ -83,7 +83,8 @@ class ScratchFile:
 
 
 class Recorder(om.SqliteRecorder):
-    """``om.SqliteRecorder`` whose start-up lists the model's variables in linear time.
+    """``om.SqliteRecorder`` whose start-up lists the model's variables in linear time, and
+    which can tell a progress log of every driver iteration and gradient it records.
 
     At start-up the recorder stores every variable in execution order. OpenMDAO builds that
     list (``System._get_vars_exec_order``) by testing every variable against every
@@ -93,6 +94,23 @@ class Recorder(om.SqliteRecorder):
     writes are those of ``om.SqliteRecorder``; ``tests/test_output.py`` checks the list
     against OpenMDAO's own, so an OpenMDAO upgrade that changes it fails there.
     """
+
+    def __init__(self, filepath, on_iteration=None, on_derivatives=None, **kwargs):
+        super().__init__(filepath, **kwargs)
+        #: called with no argument after every recorded driver iteration (a model
+        #: evaluation) and every recorded total derivative (a gradient), when given
+        self.on_iteration = on_iteration
+        self.on_derivatives = on_derivatives
+
+    def record_iteration_driver(self, recording_requester, data, metadata):
+        super().record_iteration_driver(recording_requester, data, metadata)
+        if self.on_iteration is not None:
+            self.on_iteration()
+
+    def record_derivatives_driver(self, recording_requester, data, metadata):
+        super().record_derivatives_driver(recording_requester, data, metadata)
+        if self.on_derivatives is not None:
+            self.on_derivatives()
 
     def startup(self, recording_requester, comm=None):
         system = _recorded_system(recording_requester)

@@ -175,18 +175,27 @@ def solver_summary(prob, floating_point_warnings):
             "floating_point_warnings": int(floating_point_warnings)}
 
 
+#: The steps of ``timing_s`` (summary.json), always present (0 where a run has none).
+TIMING_STEPS = ("setup", "seeding", "solve", "derivatives", "reports")
+
+
 class StepTimer:
     """Wall time of the consecutive steps of a run (``timing_s`` in summary.json)."""
 
     def __init__(self):
         self._t0 = self._last = time.perf_counter()
-        self.steps = {}
+        self.steps = dict.fromkeys(TIMING_STEPS, 0.0)
 
     def lap(self, step):
         """Charge the time since the last lap to ``step`` (accumulating)."""
         now = time.perf_counter()
         self.steps[step] = self.steps.get(step, 0.0) + now - self._last
         self._last = now
+
+    def move(self, seconds, source, target):
+        """Charge ``seconds`` of step ``source`` to step ``target`` instead."""
+        self.steps[source] -= seconds
+        self.steps[target] = self.steps.get(target, 0.0) + seconds
 
     def __getitem__(self, step):
         return self.steps.get(step, 0.0)

@@ -147,6 +147,14 @@ def test_run_case_writes_outputs(run):
     for key in ("case", "mission_duration_s", "fuel_total_kg", "fuel_engine_kg", "fuel_ipp_kg",
                 "thrust_shortfall_max_N", "wall_s", "hx"):
         assert key in data
+    # the timing breakdown: every step named, a run computes no derivatives
+    timing = data["timing_s"]
+    assert set(timing) == {"setup", "seeding", "solve", "derivatives", "reports", "total"}
+    assert timing["derivatives"] == 0.0 and timing["solve"] > 0.0
+    # consecutive steps: they add up to the whole run (wall_s is taken before the reports)
+    assert sum(v for k, v in timing.items() if k != "total") == pytest.approx(timing["total"],
+                                                                              abs=0.5)
+    assert timing["total"] >= data["wall_s"]
     assert data["mission_duration_s"] == 7700.0
     for name in ("n2.html", "cases.sql", "report.html", "altitude.png", "mach.png", "thrust.png",
                  "fuel_flow.png", "fuel_used.png"):

@@ -150,13 +150,14 @@ def test_optimization_problem_has_18_variables_and_every_constraint():
     assert list(prob.model.get_objectives()) == ["mission_fuel.fuel_total"]
 
 
-def test_shortened_optimization_end_to_end(tmp_path):
+def test_shortened_optimization_end_to_end(tmp_path, capsys):
     out = tmp_path / "opt"
     # the first segment (the acceleration from Mach 0, one phase): the files' contract and
     # the optimizer's first steps, not the optimum
     data = _short(maxiter=2)
     data["mission"]["segments"] = 1
-    res = optimize_case(data, out=out)
+    res = optimize_case(data, out=out, verbose=True)
+    printed = capsys.readouterr().out.splitlines()
     on_disk = json.loads((out / "optimization.json").read_text())
     assert on_disk == json.loads(json.dumps(res))
     for key in ("objective", "initial", "final", "design", "iterations", "model_evaluations",
@@ -164,6 +165,26 @@ def test_shortened_optimization_end_to_end(tmp_path):
         assert key in on_disk, key
     assert set(on_disk["design"]) == set(HX_IDS)
     assert on_disk["model_evaluations"] >= 2 and on_disk["gradient_evaluations"] >= 1
+    # one record and one progress line per model evaluation and per gradient (an optimizer
+    # iteration), and none of SciPy's own printout
+    evals, grads = on_disk["evaluations"], on_disk["gradients"]
+    assert len(evals) == on_disk["model_evaluations"]
+    assert len(grads) == on_disk["gradient_evaluations"]
+    assert sum(line.startswith("  evaluation ") for line in printed) == len(evals)
+    assert sum(line.startswith("  iteration ") for line in printed) == len(grads)
+    assert not [line for line in printed if "Optimization" in line or set(line) == {"-"}]
+    assert all(e["converged"] for e in evals)
+    # the driver's first evaluation is the start point, converged already: no Newton
+    # iteration; a step of the optimizer costs some
+    assert evals[0]["objective"] == pytest.approx(on_disk["initial"], rel=1e-9)
+    assert evals[0]["newton_iterations"] == 0
+    assert max(e["newton_iterations"] for e in evals) >= 1
+    assert evals[-1]["objective"] == pytest.approx(on_disk["final"], rel=1e-7)
+    timing = on_disk["timing_s"]
+    assert set(timing) == {"setup", "seeding", "solve", "derivatives", "reports", "total"}
+    assert timing["derivatives"] == pytest.approx(sum(g["seconds"] for g in grads), abs=1e-3)
+    steps = sum(v for k, v in timing.items() if k != "total")
+    assert steps == pytest.approx(timing["total"], abs=0.5)  # consecutive laps: the whole run
     # SLSQP decreases its merit function: not worse than the start beyond the tolerance
     assert on_disk["final"] <= on_disk["initial"] * (1.0 + 1e-6)
     summary = json.loads((out / "summary.json").read_text())
