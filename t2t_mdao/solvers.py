@@ -30,6 +30,11 @@ case, ``benchmarks/mission.py`` prints the whole mission's counts):
   round-off of the ODE's large outputs, ~5e-8 in the plain Newton norm). A predictor that
   does not reach its tolerance in ``maxiter`` iterations (or stalls there, or meets a step
   with no answer after every back-off) is forgotten: the corrector starts from the seeds.
+  One that converges within its nested iterations (a warm start, an optimizer's next
+  iterate) hands over its last iterate as it is: the corrector continues from there without
+  re-solving the loops, so a warm phase costs what the nested solve alone costs (a +1 %
+  step of the 18 exchanger variables on the integrated case's first three segments:
+  15.6 s instead of 18.0 s, the same iterates).
   On the two segments: 182 evaluations of each exchanger before the three changes, 112 with
   the two line searches, 84 with the predictor as well; the same fuel to 1e-11.
 """
@@ -178,6 +183,10 @@ class PhaseNewton(om.NewtonSolver):
         self._residuals_current = False
         #: model evaluations skipped that way (for the tests)
         self.skipped_evaluations = 0
+        #: the corrector starts where a predictor that needed only nested iterations
+        #: stopped (see _predict); how often it did (for the tests)
+        self._resume = False
+        self.resumed = 0
 
     def _single_iteration(self):
         # om.NewtonSolver evaluates the model after every iteration. When the line search
@@ -226,10 +235,23 @@ class PhaseNewton(om.NewtonSolver):
             system._outputs.set_val(start)
             if self.log is not None:
                 self.log.fallbacks += 1
+        # stopped within its nested iterations (a warm start): the last iterate had its
+        # loops solved and its residuals evaluated, as the corrector's start would
+        self._resume = ok and self._iter_count <= self.predictor["sub_solves"]
         return self._iter_count
 
+    def _iter_initialize(self):
+        if self._resume:
+            # the corrector continues from the predictor's last nested iterate: re-solving
+            # the loops there would repeat the same evaluations
+            self._resume = False
+            self.resumed += 1
+            norm = self._iter_get_norm()
+            return (norm if norm != 0.0 else 1.0), norm
+        return super()._iter_initialize()
+
     def solve(self):
-        self._residuals_current = False
+        self._residuals_current = self._resume = False
         if self.before_solve is not None:
             seed, self.before_solve = self.before_solve, None
             seed()

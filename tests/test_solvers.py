@@ -189,6 +189,25 @@ def test_predictor_reaches_the_nested_solution_with_fewer_inner_solves():
     assert pred[2].evaluations < nested[2].evaluations
 
 
+def test_a_warm_predictor_costs_what_the_nested_solve_costs():
+    # started near the solution (a warm start: an optimizer's next iterate), the predictor
+    # converges within its nested iterations; the corrector continues from its last iterate
+    # instead of re-solving the loop there: the same iterates and the same evaluations of
+    # the loop as the nested solve alone
+    nested = _nested(2.05, 2.02, None, power=2)
+    pred = _nested(2.05, 2.02, {"sub_solves": 3, "atol": 1e-6, "maxiter": 10}, power=2)
+    newton = pred[0].model.nonlinear_solver
+    assert newton.resumed == 1 and pred[1].fallbacks == 0
+    assert pred[2].evaluations == nested[2].evaluations
+    assert pred[1].records[0][1] == nested[1].records[0][1]  # Newton iterations
+    for prob, log, _ in (nested, pred):
+        assert_near_equal(prob.get_val("a"), 2.0, 1e-12)
+        assert log.records[0][2] < 1e-11
+    # a cold start that needs plain iterations after the nested ones does not resume
+    cold = _nested(4.0, 3.0, {"sub_solves": 1, "atol": 1e-6, "maxiter": 10}, power=2)
+    assert cold[0].model.nonlinear_solver.resumed == 0
+
+
 def test_predictor_that_diverges_is_undone():
     # from a = 10 the predictor's plain steps (after one nested step, to a = 5.2) go to
     # a = 2.99, 0.20, 27, -8e3, 2e11: the loop's residual, arctan(x - a**2 / 2), is flat
