@@ -45,9 +45,11 @@ class BackOffScipyDriver(om.ScipyOptimizeDriver):
         self.options.declare("penalty", default=0.1, types=float, lower=0.0,
                              desc="relative objective penalty of a failed evaluation")
 
-    def _setup_driver(self, problem):
-        super()._setup_driver(problem)
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
         self.failed_evaluations = 0
+        # the last converged evaluation; kept across the problem's later set-ups
+        # (`run_model` after `run_driver` sets the driver up again) until the next run
         self._last_good = None
 
     def run(self):

@@ -74,6 +74,8 @@ class SegmentODE:
         self.split = np.cumsum(self.sizes)[:-1]
         self.units = {n: info["units"] for n, info in states.items()}
         self.evaluations = 0
+        #: (t_phase, x) the model was last solved at, None if unknown or failed
+        self._solved_at = None
 
     def _set(self, t_phase, x):
         p = self.prob
@@ -83,19 +85,28 @@ class SegmentODE:
             for tgt in info["targets"]:
                 p.set_val(f"ode.{tgt}", v.reshape((1,) + tuple(info["shape"])), units=info["units"])
 
-    def rates(self, t_phase, x):
-        """Rates of every state (one vector, the states' order)."""
+    def _solve(self, t_phase, x):
+        """Solve the model at ``(t_phase, x)``, unless that is where it was last solved (the
+        Jacobian is asked for where the rates were just evaluated)."""
+        last = self._solved_at
+        if last is not None and last[0] == t_phase and np.array_equal(last[1], x):
+            return
+        self._solved_at = None
         self._set(t_phase, x)
         self.prob.run_model()
         self.evaluations += 1
+        self._solved_at = (t_phase, np.array(x, dtype=float))
+
+    def rates(self, t_phase, x):
+        """Rates of every state (one vector, the states' order)."""
+        self._solve(t_phase, x)
         return np.concatenate([np.ravel(self.prob.get_val(f"ode.{i['rate_source']}",
                                                           units=_rate_units(i["units"])))
                                for i in self.states.values()])
 
     def jacobian(self, t_phase, x):
         """d(rates)/d(states), dense, from OpenMDAO's total derivatives."""
-        self._set(t_phase, x)
-        self.prob.run_model()
+        self._solve(t_phase, x)
         of = [f"ode.{i['rate_source']}" for i in self.states.values()]
         wrt = [f"ode.{i['targets'][0]}" for i in self.states.values() if i["targets"]]
         J = self.prob.compute_totals(of=of, wrt=wrt, return_format="dict")

@@ -225,18 +225,20 @@ class T2TMissionODE(om.Group):
                 # the thermal systems close loops through the engine (bleed, electrical
                 # offtake, fuel temperature, ram drag); in a phase the phase's Newton solve
                 # converges them with the states, alone the ODE needs its own
-                # the subsystems are solved in order (each explicit output computed from its
-                # inputs) before the first iteration and after the first step only; later
-                # iterations are plain Newton steps on every output at once, one model
-                # evaluation each where a sub-solve and the residuals after it cost two
-                # (the same solution, to 1e-12, in 0.77 of the time on the integrated case's
-                # first two segments)
-                newton = om.NewtonSolver(solve_subsystems=True, max_sub_solves=1, maxiter=30,
+                # every iteration re-solves the subsystems in order (each explicit output
+                # computed from its inputs) before the residuals are evaluated. Sub-solves
+                # before the first step only (plain Newton steps on every output after it)
+                # cost fewer evaluations where the loops are mild but made the phases with
+                # hard loops need many more iterations: the integrated case's seg11 at the
+                # fuel optimum took 38 phase iterations instead of 7 (the cold solve 188 s
+                # instead of 144 s)
+                newton = om.NewtonSolver(solve_subsystems=True, max_sub_solves=100, maxiter=30,
                                          atol=1e-7, rtol=1e-10, iprint=-1,
                                          err_on_non_converge=True)
-                # full (bounded) steps: a backtracking line search evaluates the model before
-                # and after every step to judge it; the iteration evaluates the model after
-                # the step, the step itself need not
+                # full (bounded) steps: with the engine's own solver re-converged inside
+                # every iteration, a backtracking line search would judge the step on the
+                # engine's unconverged residuals and halve every step; the iteration
+                # evaluates the model after the step, the step itself need not
                 newton.linesearch = FullStep(bound_enforcement="vector")
                 self.nonlinear_solver = newton
                 self.linear_solver = om.DirectSolver()

@@ -422,8 +422,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
                 prob.driver.restore_last_good()
         timer.lap("solve")
         timer.move(sum(g["seconds"] for g in progress.gradients), "solve", "derivatives")
-        # the summary is that of the optimizer's final design, solved once more
-        prob.run_model()
+        message = solve_final_design(prob, message)
         timer.lap("solve")
         final = float(prob.get_val(obj_name, units=obj_units)[0])
         violation = max_violation(_constraint_values(prob, cons), cons)
@@ -454,6 +453,10 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         "evaluations": progress.evaluations, "gradients": progress.gradients,
         "floating_point_warnings": int(fp.count),
     }
+    # written before the reports (a failing plot must not lose the result), and again with
+    # the reports' time in timing_s
+    optimization["wall_s"] = timer.total()
+    atomic_write_json(out_dir / "optimization.json", optimization)
     plots = [plot_convergence(out_dir / "driver_cases.sql", opt["objective"], cons, out_dir)]
     write_run_files(out_dir, summary, extra_plots=plots, timing=timer)
     optimization["timing_s"] = summary["timing_s"]
@@ -462,6 +465,25 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
     if verbose:
         print(timer.line(), flush=True)
     return optimization
+
+
+def solve_final_design(prob, message=""):
+    """Solve the driver's final design once more (the summary's state); return the message.
+
+    From the driver's last state this takes no iteration unless its last evaluation failed.
+    Where the final design cannot be solved, the model returns to the driver's last
+    converged evaluation (``restore_last_good``) and the message says so (``stopped: ...``:
+    not a success); a driver that cannot restore lets the error through.
+    """
+    try:
+        prob.run_model()
+    except om.AnalysisError as exc:
+        restore = getattr(prob.driver, "restore_last_good", None)
+        if restore is None or not restore():
+            raise
+        return (f"stopped: the final design could not be solved ({exc}); the last converged "
+                f"evaluation is reported")
+    return message
 
 
 class OptimizationProgress:

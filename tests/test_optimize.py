@@ -18,7 +18,7 @@ from t2t_mdao.errors import UserInputError
 from t2t_mdao.mission_case import load_mission_case
 from t2t_mdao.drivers import BackOffScipyDriver, pyoptsparse_optimizer
 from t2t_mdao.optimize import (DEFAULT_BOUNDS, build_optimization_problem, make_driver,
-                               optimize_case, optimize_settings)
+                               optimize_case, optimize_settings, solve_final_design)
 from t2t_mdao.problems import initialize_mission
 from t2t_mdao.thermal import HX_IDS
 from test_thermal_mission import short_case_data
@@ -89,6 +89,27 @@ def test_back_off_driver_stops_after_max_failures():
     # the last converged evaluation (the start) can be restored for a readable end state
     assert prob.driver.restore_last_good()
     assert prob.get_val("x")[0] == 0.0 and prob.get_val("f")[0] == 25.0
+
+
+def test_a_final_design_that_cannot_be_solved_reports_the_last_converged_one():
+    prob = _toy(())
+    prob.run_driver()
+    x_opt = prob.get_val("x")[0]
+    comp = prob.model.p
+    assert solve_final_design(prob, "ok") == "ok"  # solves: the message is kept
+    comp.options["fail_on"] = (comp.count + 1,)  # the next evaluation fails
+    prob.set_val("x", 7.0)
+    message = solve_final_design(prob, "ok")
+    assert message.startswith("stopped: the final design could not be solved")
+    assert prob.get_val("x")[0] == x_opt  # the driver's last converged evaluation
+    assert prob.get_val("f")[0] == pytest.approx((x_opt - 3.0) ** 2 + (prob.get_val("y")[0]
+                                                                     + 4.0) ** 2, rel=1e-12)
+    plain = _toy(())
+    plain.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", disp=False)
+    plain.setup()
+    plain.model.p.options["fail_on"] = (1,)
+    with pytest.raises(om.AnalysisError):  # nothing to return to: the error goes through
+        solve_final_design(plain)
 
 
 def _short(**optimize):

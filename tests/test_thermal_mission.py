@@ -292,3 +292,33 @@ def test_full_mission_cases(name, tmp_path):
     assert share["PS"] + share["AVS"] > 0.5
     assert 0.0 < share["APTMS"] + share["FTMS"] < 0.05
     assert summary["exergy_GJ"]["fuel_in"] > summary["exergy_destroyed_GJ"]["total"]
+
+
+def test_segment_ode_solves_once_per_point(short_mission):
+    # the settle and the BDF march ask for the Jacobian where they have just evaluated the
+    # rates: the model is solved once there, and the Jacobian is the one a fresh solve gives
+    from t2t_mdao.initial import SegmentODE, mission_states
+    from t2t_mdao.problems import _thermal_start
+
+    prob, case = short_mission
+    static, x0, _ = _thermal_start(prob, case, prob.thermal)
+    states = mission_states(prob.thermal)
+    x = np.concatenate([np.broadcast_to(np.asarray(x0[n], dtype=float),
+                                        (int(np.prod(i["shape"])),)).ravel()
+                        for n, i in states.items()])
+    args = (case, prob.thermal, prob.engine_builder, case.segments[0], states, static)
+    ode = SegmentODE(*args)
+    f = ode.rates(0.0, x)
+    J = ode.jacobian(0.0, x)
+    assert ode.evaluations == 1
+    x2 = x.copy()
+    x2[-1] += 0.5  # an exchanger temperature, K
+    ode.rates(0.0, x2)
+    assert ode.evaluations == 2
+    fresh = SegmentODE(*args)
+    J_fresh = fresh.jacobian(0.0, x)
+    assert fresh.evaluations == 1
+    # the fresh problem converges its loops from other starting values: to their tolerance
+    scale = np.max(np.abs(J_fresh))
+    assert np.max(np.abs(J - J_fresh)) <= 1e-6 * scale
+    assert np.allclose(fresh.rates(0.0, x), f, rtol=1e-6, atol=1e-9 * np.max(np.abs(f)))
