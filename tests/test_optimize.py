@@ -195,11 +195,12 @@ def test_shortened_optimization_end_to_end(tmp_path, capsys):
     assert sum(line.startswith("  iteration ") for line in printed) == len(grads)
     assert not [line for line in printed if "Optimization" in line or set(line) == {"-"}]
     assert all(e["converged"] for e in evals)
-    # the driver's first evaluation is the start point, converged already: no Newton
-    # iteration; a step of the optimizer costs some
+    # the driver's first evaluation is the start point, converged already: at most one
+    # Newton iteration per phase (its residual can re-enter just above the tolerance); a
+    # step of the optimizer costs more
     assert evals[0]["objective"] == pytest.approx(on_disk["initial"], rel=1e-9)
-    assert evals[0]["newton_iterations"] == 0
-    assert max(e["newton_iterations"] for e in evals) >= 1
+    assert evals[0]["newton_iterations"] <= 1
+    assert max(e["newton_iterations"] for e in evals) > evals[0]["newton_iterations"]
     assert evals[-1]["objective"] == pytest.approx(on_disk["final"], rel=1e-7)
     timing = on_disk["timing_s"]
     assert set(timing) == {"setup", "seeding", "solve", "derivatives", "reports", "total"}
