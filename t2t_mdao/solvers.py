@@ -32,9 +32,9 @@ case, ``benchmarks/mission.py`` prints the whole mission's counts):
   with no answer after every back-off) is forgotten: the corrector starts from the seeds.
   One that converges within its nested iterations (a warm start, an optimizer's next
   iterate) hands over its last iterate as it is: the corrector continues from there without
-  re-solving the loops, so a warm phase costs what the nested solve alone costs (a +1 %
-  step of the 18 exchanger variables on the integrated case's first three segments:
-  15.6 s instead of 18.0 s, the same iterates).
+  re-solving the loops, so a warm phase costs what the nested solve alone costs: the same
+  iterates and the same evaluations (``tests/test_solvers.py``), one re-solve of the loops
+  and one phase evaluation fewer than a hand-over from the predictor.
   On the two segments: 182 evaluations of each exchanger before the three changes, 112 with
   the two line searches, 84 with the predictor as well; the same fuel to 1e-11.
 """
