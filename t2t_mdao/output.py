@@ -88,9 +88,9 @@ class Recorder(om.SqliteRecorder):
 
     At start-up the recorder stores every variable in execution order. OpenMDAO builds that
     list (``System._get_vars_exec_order``) by testing every variable against every
-    component's path: components x variables string tests, 21 s of the integrated case's
-    2,600 components (py-spy on ``t2t run cases/integrated.toml``). This class gives the
-    same list from one pass that groups the variables by their component. The files it
+    component's path: components x variables string tests, 22.5 s for the integrated case's
+    2,600 components and 35,371 variables. This class gives the same list from one pass
+    that groups the variables by their component (0.04 s there). The files it
     writes are those of ``om.SqliteRecorder``; ``tests/test_output.py`` checks the list
     against OpenMDAO's own, so an OpenMDAO upgrade that changes it fails there.
     """
