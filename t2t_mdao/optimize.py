@@ -507,15 +507,13 @@ class OptimizationProgress:
 
     def start(self):
         """Start counting from here (the driver's first evaluation)."""
-        log = self.prob.solve_log
-        self._mark = (time.perf_counter(), len(log.records), log.backoffs, log.fallbacks)
+        self._mark = (time.perf_counter(), self.prob.solve_log.mark())
 
     def _since_mark(self):
-        t, n, backoffs, fallbacks = self._mark
-        log = self.prob.solve_log
+        """Seconds and solver statistics since the last mark; marks anew."""
+        t, mark = self._mark
         self.start()
-        return time.perf_counter() - t, log.records[n:], log.backoffs - backoffs, \
-            log.fallbacks - fallbacks
+        return time.perf_counter() - t, self.prob.solve_log.since(mark)
 
     def _point(self):
         obj = float(self.prob.get_val(self.obj_name, units=self.obj_units)[0])
@@ -526,22 +524,18 @@ class OptimizationProgress:
             print(line, file=self.stream, flush=True)
 
     def evaluation(self):
-        seconds, records, backoffs, fallbacks = self._since_mark()
-        converged = all(r[4] for r in records)
+        seconds, stats = self._since_mark()
+        converged = stats["converged"]
         obj, viol = self._point() if converged else (None, None)
-        self.evaluations.append({
-            "objective": obj, "max_constraint_violation": viol,
-            "newton_iterations": int(sum(r[1] for r in records)),
-            "line_search_backoffs": int(backoffs), "predictor_fallbacks": int(fallbacks),
-            "converged": bool(converged), "seconds": seconds})
-        k = len(self.evaluations)
+        self.evaluations.append({"objective": obj, "max_constraint_violation": viol,
+                                 **stats, "seconds": seconds})
         what = (f"{self.objective} {obj:.6g} {self.obj_units}, max violation {viol:.2e}"
                 if converged else "not converged: backed off")
-        self._print(f"  evaluation {k}: {what}, {self.evaluations[-1]['newton_iterations']} "
-                    f"Newton iterations, {seconds:.1f} s")
+        self._print(f"  evaluation {len(self.evaluations)}: {what}, "
+                    f"{stats['newton_iterations']} Newton iterations, {seconds:.1f} s")
 
     def gradient(self):
-        seconds, _, _, _ = self._since_mark()
+        seconds, _ = self._since_mark()
         obj, viol = self._point()
         self.gradients.append({"after_evaluation": len(self.evaluations), "seconds": seconds})
         self._print(f"  iteration {len(self.gradients)}: {self.objective} {obj:.6g} "

@@ -155,6 +155,20 @@ class SolveLog:
                 "line_search_backoffs": int(self.backoffs),
                 "predictor_fallbacks": int(self.fallbacks)}
 
+    def mark(self):
+        """Where the log stands now, for :meth:`since`."""
+        return len(self.records), self.backoffs, self.fallbacks
+
+    def since(self, mark):
+        """What the solves after ``mark`` did: Newton iterations, back-offs, predictor
+        fallbacks and whether every one converged."""
+        n, backoffs, fallbacks = mark
+        recs = self.records[n:]
+        return {"newton_iterations": int(sum(r[1] for r in recs)),
+                "line_search_backoffs": int(self.backoffs - backoffs),
+                "predictor_fallbacks": int(self.fallbacks - fallbacks),
+                "converged": all(r[4] for r in recs)}
+
 
 class PhaseNewton(om.NewtonSolver):
     """Newton solve of one mission phase: an optional predictor stage (module docstring),

@@ -219,3 +219,17 @@ def test_predictor_that_diverges_is_undone():
     assert_near_equal(prob.get_val("a"), 2.0, 1e-12)
     assert_near_equal(prob.get_val("x"), 2.0, 1e-12)
     assert log.summary()["predictor_fallbacks"] == 1
+
+
+def test_solve_log_counts_what_happened_since_a_mark():
+    # an optimizer's evaluation is every phase solve after the previous one's mark
+    log = SolveLog()
+    log.add("seg01", 4, 1e-9, 1.0, True)
+    log.backoffs, log.fallbacks = 3, 1
+    mark = log.mark()
+    log.add("seg01", 2, 1e-9, 1.0, True)
+    log.add("seg02", 5, 1e-3, 1.0, False)
+    log.backoffs += 2
+    assert log.since(mark) == {"newton_iterations": 7, "line_search_backoffs": 2,
+                               "predictor_fallbacks": 0, "converged": False}
+    assert log.since(log.mark())["newton_iterations"] == 0
