@@ -28,7 +28,7 @@ warnings.filterwarnings("ignore")
 
 import openmdao.api as om  # noqa: E402
 
-from t2t_mdao.components.turbofan import INPUT_NAMES, Turbofan, design_turbofan  # noqa: E402,F401
+from t2t_mdao.components.propulsion.turbofan import INPUT_NAMES, Turbofan, design_turbofan  # noqa: E402,F401
 
 
 def envelope(n, seed=0):

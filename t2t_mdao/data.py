@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from t2t_mdao.components.constants import DEFAULT_DESIGN_PRESSURE
-from t2t_mdao.components.fluids import FLUIDS
-from t2t_mdao.components.plate_fin_geometry import FIN_DIMENSIONS
+from t2t_mdao.components.properties.fluids import FLUIDS
+from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
 
 from .errors import UserInputError
 
@@ -180,7 +180,7 @@ def read_jp8_surrogate(path=None, thermo_path=None):
     -------
     SurrogateFuel
     """
-    from t2t_mdao.components.fuel_exergy import SurrogateFuel
+    from t2t_mdao.components.exergy.fuel_exergy import SurrogateFuel
 
     rows = _read_csv(path or data_path("jp8_surrogate.csv"))
     thermo = {r["compound"]: r for r in _read_csv(thermo_path or data_path("jp8_surrogate_thermo.csv"))}

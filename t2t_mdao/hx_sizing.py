@@ -29,10 +29,10 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import (DEFAULT_DESIGN_PRESSURE, DEFAULT_ETA_0,
                                            DEFAULT_MATERIAL, MATERIALS)
-from t2t_mdao.components.fluids import get_fluid
-from t2t_mdao.components.hx_sizing import (FIN_EFFICIENCY_MODES, NTU_SPLITS, HXSizing,
+from t2t_mdao.components.properties.fluids import get_fluid
+from t2t_mdao.components.hx.sizing import (FIN_EFFICIENCY_MODES, NTU_SPLITS, HXSizing,
                                            InfeasibleDutyError)
-from t2t_mdao.components.plate_fin_geometry import FIN_DIMENSIONS
+from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
 
 from .casefile import Field, read_toml, resolve_path, validate
 from .data import SIZING_VARIABLES, DesignPoint, SizingBounds, cases_dir, read_bounds, read_design_points
@@ -149,7 +149,7 @@ def check_duty(dp, settings=None):
 def build_hx_sizing_problem(dp, settings=None, bounds=None, name=None):
     """Return an unconfigured ``om.Problem`` sizing one exchanger (no driver, not set up).
 
-    The model holds :class:`~t2t_mdao.components.hx_sizing.HXSizing` with the design point
+    The model holds :class:`~t2t_mdao.components.hx.sizing.HXSizing` with the design point
     and start geometry as input defaults; design variables (the 11 sizing variables, fin
     dimensions in mm and ``L`` in m), the objective (``m_hx``) and the ``dP`` constraints
     are declared, so that users can add any driver and call ``setup``.

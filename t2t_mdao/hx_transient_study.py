@@ -26,9 +26,9 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
-from t2t_mdao.components.heat_transfer_correlations import film_coefficient, side_properties
-from t2t_mdao.components.hx_lumped import LumpedHX, lumped_hx_steady_state
-from t2t_mdao.components.hx_transient import (DEFAULT_N_AXIAL, STATIC_INPUTS, TransientOSFHX,
+from t2t_mdao.components.hx.film_correlations import film_coefficient, side_properties
+from t2t_mdao.components.hx.lumped import LumpedHX, lumped_hx_steady_state
+from t2t_mdao.components.hx.transient import (DEFAULT_N_AXIAL, STATIC_INPUTS, TransientOSFHX,
                                               _saturate, resolve_dynamic,
                                               transient_hx_steady_state)
 
@@ -111,7 +111,7 @@ def hx_time_constants(geometry, fluids, T_in, mdot, n_axial=1, correlation="mang
     """Time constants of a sized exchanger at an operating point.
 
     Per axial node of an ``n_axial`` discretization (cells as in
-    :mod:`~t2t_mdao.components.hx_transient`): fluid cell
+    :mod:`~t2t_mdao.components.hx.transient`): fluid cell
     ``tau_f = (m_f/n) c_p / (C + G_eff)`` with ``G_eff = C (exp(G/C) - 1)``,
     ``G = eta_0 h A_s / n``; wall node ``tau_w = (m_metal/n) c_metal / sum G_eff``;
     residence time ``m_f / mdot``.

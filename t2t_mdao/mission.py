@@ -13,12 +13,12 @@ import openmdao.api as om
 import dymos as dm
 from dymos.models.atmosphere import USatm1976Comp
 
-from t2t_mdao.components.air_vehicle import AirVehicle
-from t2t_mdao.components.electrical import DUTY_LOADS, ElectricalPowerBalance
-from t2t_mdao.components.exergy_balance import SubsystemExergyDestruction, VehicleExergyBalance
-from t2t_mdao.components.fuel_exergy import FuelExergy
-from t2t_mdao.components.fuel_system import FuelConsumption
-from t2t_mdao.components.segment_profile import SegmentProfile
+from t2t_mdao.components.vehicle.air_vehicle import AirVehicle
+from t2t_mdao.components.electrical.power_balance import DUTY_LOADS, ElectricalPowerBalance
+from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction, VehicleExergyBalance
+from t2t_mdao.components.exergy.fuel_exergy import FuelExergy
+from t2t_mdao.components.vehicle.fuel_consumption import FuelConsumption
+from t2t_mdao.components.vehicle.segment_profile import SegmentProfile
 from t2t_mdao.components.constants import P_STD, T_STD
 from t2t_mdao.solvers import ErrorBackoffLS, FullStep, PhaseNewton
 
@@ -130,12 +130,12 @@ ENGINE_OUTPUTS = (("fuel_flow_total", "fuel_flow_engines"), ("thrust_total", "th
 
 
 def turbofan_builder(num_nodes, case):
-    """The four installed turbofans of a case (:class:`~t2t_mdao.components.turbofan.Turbofan`).
+    """The four installed turbofans of a case (:class:`~t2t_mdao.components.propulsion.turbofan.Turbofan`).
 
     Per-engine outputs are promoted as ``engine.<name>``; the installed totals and the
     states the thermal subsystems need are promoted under the names of :data:`ENGINE_OUTPUTS`.
     """
-    from t2t_mdao.components.turbofan import Turbofan
+    from t2t_mdao.components.propulsion.turbofan import Turbofan
 
     e = case.data["engine"]
     comp = Turbofan(num_nodes=num_nodes, n_engines=e["n_engines"], params=e["parameters"] or None)

@@ -3,7 +3,7 @@
 Design variables: ``s_cold``, ``s_hot`` and ``L`` of each exchanger (18 values, the
 ``pre_mission.design`` outputs; the other fin dimensions stay at their per-HX optimum).
 Objective: the mission fuel (engines + IPP, kg) or the total vehicle exergy destroyed (GJ,
-the Riggins balance of :mod:`t2t_mdao.components.exergy_balance`). Constraints: both
+the Riggins balance of :mod:`t2t_mdao.components.exergy.balance`). Constraints: both
 pressure drops of every exchanger in ``[dP_min, dP_max]`` and every mission limit of the
 thermal systems (fuel temperatures, IPP TIT and speed) through their smooth mission maxima
 (``limits.<name>.max``, a KS aggregate of every node of every phase: conservative by at most

@@ -4,7 +4,7 @@ The mission design vector of T2T-SPEC section 9 lives here: ``s_cold``, ``s_hot`
 ``L`` (m) of each exchanger, 18 values, as outputs of the ``design`` IndepVarComp
 (``hx<id>_s`` of shape 2 and ``hx<id>_L``). The other fin dimensions are held at the
 exchanger's per-HX optimum (read from an ``hx_sizing.json`` produced by ``t2t size-hx``).
-Each exchanger is an :class:`~t2t_mdao.components.hx_sizing.HXSizing` at its design point;
+Each exchanger is an :class:`~t2t_mdao.components.hx.sizing.HXSizing` at its design point;
 its mass, pressure drops and geometry feed the mission as static trajectory parameters.
 """
 
@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.hx_sizing import HXSizing
-from t2t_mdao.components.plate_fin_geometry import FIN_DIMENSIONS
+from t2t_mdao.components.hx.sizing import HXSizing
+from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
 
 from .errors import UserInputError
 

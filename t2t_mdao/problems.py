@@ -72,7 +72,7 @@ MISSION_LIMITS = {"T_fuel_feed": ("K", 20.0), "T_tank": ("K", 20.0), "T_lca": ("
 
 
 def _add_mission_limits(prob, case):
-    from t2t_mdao.components.mission_limits import MissionMaximum
+    from t2t_mdao.components.mission_aggregates import MissionMaximum
 
     limits = prob.model.add_subsystem("limits", om.Group())
     sizes = [g.num_nodes for g in phase_grids(case)]
@@ -102,7 +102,7 @@ THERMAL_EXERGY_TOTALS = {
 
 def _add_exergy_totals(prob, case, thermal):
     """Mission integrals of the exergy rates (``exergy.<name>``, J; T2T-SPEC 8)."""
-    from t2t_mdao.components.mission_limits import MissionIntegral, segment_weights
+    from t2t_mdao.components.mission_aggregates import MissionIntegral, segment_weights
 
     totals = {**EXERGY_TOTALS, **(THERMAL_EXERGY_TOTALS if thermal is not None else {})}
     weights = [segment_weights(g.node_ptau, g.segment_indices, seg.duration)

@@ -8,7 +8,7 @@ from the pre-mission sizing, which outputs to record, and which limits can be co
 Couplings (T2T-SPEC 5, 9):
 
 * HPC bleed of the air cycle and the IPP is taken from the engines (costs fuel), through a
-  precooler and pressure-regulating valve (``components/bleed.py``);
+  precooler and pressure-regulating valve (``components/thermal/bleed.py``);
 * cooling air of HX 1-3 and the VCS condenser is ram air (default) or fan bleed
   (``thermal.cooling_air``), its momentum drag or its bleed costing the engines;
 * the exchangers' pressure drops cost fan/pump power, an electrical load;
@@ -28,17 +28,17 @@ default is therefore ram air; ``cooling_air = "fan_bleed"`` restores the referen
 
 import openmdao.api as om
 
-from t2t_mdao.components.bleed import BleedConditioning
-from t2t_mdao.components.electrical import DUTY_LOADS
-from t2t_mdao.components.aptms import (APTMS_ENTROPY_SOURCES, AptmsGroup,
+from t2t_mdao.components.thermal.bleed import BleedConditioning
+from t2t_mdao.components.electrical.power_balance import DUTY_LOADS
+from t2t_mdao.components.thermal.aptms import (APTMS_ENTROPY_SOURCES, AptmsGroup,
                                        aptms_path_constraints, aptms_state_info)
-from t2t_mdao.components.exergy_balance import SubsystemExergyDestruction
-from t2t_mdao.components.ftms import (FTMS_ENTROPY_SOURCES, FtmsGroup, ftms_path_constraints,
+from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction
+from t2t_mdao.components.thermal.ftms import (FTMS_ENTROPY_SOURCES, FtmsGroup, ftms_path_constraints,
                                       ftms_state_info)
-from t2t_mdao.components.hx_lumped import LumpedHX
-from t2t_mdao.components.hx_transient import TransientOSFHX
-from t2t_mdao.components.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
-from t2t_mdao.components.thermal_parameters import ThermalParameters
+from t2t_mdao.components.hx.lumped import LumpedHX
+from t2t_mdao.components.hx.transient import TransientOSFHX
+from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
+from t2t_mdao.components.thermal.parameters import ThermalParameters
 
 from .casefile import Field
 from .errors import UserInputError
@@ -54,7 +54,7 @@ SUBSYSTEM_SOURCES = {
 }
 SUBSYSTEM_HX = {"APTMS": APTMS_HX, "FTMS": FTMS_HX}
 HX_MODELS = ("transient_osf", "original_lumped")
-#: How each exchanger's streams are driven (components/systems_power.PumpingPower): cooling
+#: How each exchanger's streams are driven (components/thermal/systems_power.py PumpingPower): cooling
 #: air dumped overboard (fans make up what ram or fan pressure does not give), liquid loops
 #: pumped, the air cycle's bleed air driven by the HPC (its pressure drop is in the cycle).
 PUMPING = {"1": ("overboard", "pump"), "2": ("overboard", "none"), "3": ("overboard", "none"),
@@ -91,7 +91,7 @@ THERMAL_SCHEMA = {
     "T_tank_initial_K": Field(float, 0.0, lo=0.0, hi=420.0,
                               doc="initial fuel temperature; 0 = ambient at the mission start"),
     "parameters": Field(dict, {}, doc="overrides of the APTMS/FTMS parameters "
-                                      "(components/thermal_parameters.py)"),
+                                      "(components/thermal/parameters.py)"),
 }
 
 
@@ -110,7 +110,7 @@ class QuasiSteadyExchanger(om.Group):
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
 
     def setup(self):
-        from t2t_mdao.components.hx_transient import ZeroRates
+        from t2t_mdao.components.hx.transient import ZeroRates
 
         self.add_subsystem("model", self.options["model"], promotes=["*"])
         # loose bounds (ZeroRates' defaults) only keep iterates physical: bounds at the property
@@ -217,7 +217,7 @@ class ThermalSystem:
         Returns ``{parameter name: (ODE input, source in the problem, shape, units)}``.
         """
         out = {}
-        from t2t_mdao.components.hx_transient import STATIC_INPUTS
+        from t2t_mdao.components.hx.transient import STATIC_INPUTS
 
         units = {k: v[1] for k, v in STATIC_INPUTS.items()}
         units["m_hx"] = "kg"
@@ -246,7 +246,7 @@ class ThermalSystem:
     def check_temperatures(self, prob, case):
         """Raise AnalysisError if a converged exchanger temperature lies outside its fluid's
         property range (they are not checked during the solves)."""
-        from t2t_mdao.components.fluids import get_fluid
+        from t2t_mdao.components.properties.fluids import get_fluid
 
         for seg in case.segments:
             for i in HX_IDS:
@@ -349,7 +349,7 @@ class ThermalSystem:
     # ---- initial values ------------------------------------------------------------------
     def initial_guess(self):
         """Start values of the states for the equilibrium solve (APTMS/FTMS; HX from ports)."""
-        from t2t_mdao.components.aptms import aptms_initial_guess
-        from t2t_mdao.components.ftms import ftms_initial_guess
+        from t2t_mdao.components.thermal.aptms import aptms_initial_guess
+        from t2t_mdao.components.thermal.ftms import ftms_initial_guess
 
         return {**aptms_initial_guess(self.params.aptms), **ftms_initial_guess(self.params.ftms)}

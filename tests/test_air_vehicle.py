@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from t2t_mdao.components.air_vehicle import (AirVehicle, DragExergyDestruction, FlightCondition,
+from t2t_mdao.components.vehicle.air_vehicle import (AirVehicle, DragExergyDestruction, FlightCondition,
                                              LiftCoefficient, ThrustRequired, smooth_cap,
                                              smooth_floor)
 from t2t_mdao.components.constants import G0

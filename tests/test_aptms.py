@@ -5,17 +5,18 @@ import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from thermal_standins import closed_loop
-from t2t_mdao.components.air_cycle import (CompressorMap, IPPCombustor, ShaftDynamics,
+from t2t_mdao.components.thermal.air_cycle import (CompressorMap, IPPCombustor, ShaftDynamics,
                                            Turbomachine)
-from t2t_mdao.components.aptms import (APTMS_ENTROPY_SOURCES, AptmsFlows, AptmsPressures,
+from t2t_mdao.components.thermal.aptms import (APTMS_ENTROPY_SOURCES, AptmsFlows, AptmsPressures,
                                        aptms_initial_guess, aptms_path_constraints,
                                        aptms_state_info)
-from t2t_mdao.components.thermal_components import (AeroHeating, AirCooledMass, HeatLoad,
+from t2t_mdao.components.thermal.elements import (AeroHeating, AirCooledMass, HeatLoad,
                                                     HxPort, LiquidReservoir, RamAir,
                                                     StreamMixer)
-from t2t_mdao.components.thermal_equilibrium import solve_equilibrium
-from t2t_mdao.components.thermal_parameters import AptmsParameters
-from t2t_mdao.components.thermo import LHV_JP8, get_medium
+from t2t_mdao.components.thermal.equilibrium import solve_equilibrium
+from t2t_mdao.components.thermal.parameters import AptmsParameters
+from t2t_mdao.components.constants import LHV_JP8
+from t2t_mdao.components.properties.media import get_medium
 from helpers import component_problem as _problem
 
 NN = 4

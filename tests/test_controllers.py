@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from t2t_mdao.components.controllers import PIController, SetPoints, SmoothSaturation
-from t2t_mdao.components.thermal_parameters import PIParams
-from t2t_mdao.components.thermo import smooth_clip, smooth_max, smooth_step, softplus
+from t2t_mdao.components.thermal.controllers import PIController, SetPoints, SmoothSaturation
+from t2t_mdao.components.thermal.parameters import PIParams
+from t2t_mdao.components.smooth import smooth_clip, smooth_max, smooth_step, softplus
 from helpers import component_problem as _problem
 
 # complex step is exact to round-off: partials agree to ~1e-12 relative; 1e-9 leaves margin
@@ -73,7 +73,7 @@ def test_pi_controller_feed_forward():
     assert_near_equal(prob["u"], smooth_clip(raw, 0.0, 0.08, 5e-4)[0], 1e-14)
     assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=TOL, rtol=TOL)
     # only the IPP's controller has a feed-forward signal
-    from t2t_mdao.components.thermal_parameters import ThermalParameters
+    from t2t_mdao.components.thermal.parameters import ThermalParameters
     with pytest.raises(ValueError, match=r"aca\.controller\.Kff = 1.0: only aptms\.ipp"):
         ThermalParameters.from_dict({"aptms": {"aca": {"controller": {"Kff": 1.0}}}})
 
@@ -162,7 +162,7 @@ def test_set_points_schedule():
 
 
 def test_parameters_override_and_validation():
-    from t2t_mdao.components.thermal_parameters import ThermalParameters
+    from t2t_mdao.components.thermal.parameters import ThermalParameters
     p = ThermalParameters.from_dict({"aptms": {"ipp": {"P_load": 2.0e5,
                                                        "controller": {"Kp": 1e-6}},
                                                "aca": {"T_set_after": 298}}})

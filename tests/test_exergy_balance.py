@@ -11,9 +11,9 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from helpers import component_problem
 from t2t_mdao.components.constants import G0, T_STD
-from t2t_mdao.components.exergy_balance import (SubsystemExergyDestruction,
+from t2t_mdao.components.exergy.balance import (SubsystemExergyDestruction,
                                                 VehicleExergyBalance)
-from t2t_mdao.components.mission_limits import MissionIntegral, segment_weights
+from t2t_mdao.components.mission_aggregates import MissionIntegral, segment_weights
 from t2t_mdao.mission import phase_grids
 from t2t_mdao.mission_case import load_mission_case
 

@@ -5,12 +5,12 @@ import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from thermal_standins import closed_loop
-from t2t_mdao.components.ftms import (FTMS_ENTROPY_SOURCES, BoostPump, FtmsFlows, FuelTank,
+from t2t_mdao.components.thermal.ftms import (FTMS_ENTROPY_SOURCES, BoostPump, FtmsFlows, FuelTank,
                                       VaporCycle, ftms_initial_guess, ftms_path_constraints,
                                       ftms_state_info)
-from t2t_mdao.components.thermal_equilibrium import solve_equilibrium
-from t2t_mdao.components.thermal_parameters import FtmsParameters, VcsParams
-from t2t_mdao.components.thermo import get_medium
+from t2t_mdao.components.thermal.equilibrium import solve_equilibrium
+from t2t_mdao.components.thermal.parameters import FtmsParameters, VcsParams
+from t2t_mdao.components.properties.media import get_medium
 from helpers import component_problem as _problem
 
 NN = 4

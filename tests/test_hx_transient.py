@@ -7,14 +7,14 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from scipy.integrate import solve_ivp
 
 from t2t_mdao.components.constants import MATERIALS, P_STD, SIDES
-from t2t_mdao.components.fluids import Fluid, PropertyRangeError, get_fluid
-from t2t_mdao.components.heat_transfer_correlations import (film_coefficient,
+from t2t_mdao.components.properties.fluids import Fluid, PropertyRangeError, get_fluid
+from t2t_mdao.components.hx.film_correlations import (film_coefficient,
                                                             gnielinski_nusselt,
                                                             laminar_nusselt_rectangular,
                                                             manglik_bergles_nusselt)
-from t2t_mdao.components.hx_thermo import (cp_polynomial, cp_polynomials, cp_value,
+from t2t_mdao.components.hx.thermo import (cp_polynomial, cp_polynomials, cp_value,
                                            enthalpy_change, mixing_entropy, x_minus_log1p)
-from t2t_mdao.components.hx_transient import (STATIC_INPUTS, TransientOSFHX, ZeroRates,
+from t2t_mdao.components.hx.transient import (STATIC_INPUTS, TransientOSFHX, ZeroRates,
                                               default_dynamic, transient_hx_states,
                                               transient_hx_steady_state)
 from t2t_mdao.data import read_design_points

@@ -7,7 +7,7 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from t2t_mdao.components.hx_transient import transient_hx_steady_state
+from t2t_mdao.components.hx.transient import transient_hx_steady_state
 from t2t_mdao.data import read_design_points
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.hx_transient_study import SmoothRampInputs, run_single_hx_study

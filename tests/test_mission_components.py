@@ -5,9 +5,9 @@ import openmdao.api as om
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from helpers import component_problem
-from t2t_mdao.components.electrical import ElectricalPowerBalance
-from t2t_mdao.components.fuel_system import FuelConsumption
-from t2t_mdao.components.segment_profile import SegmentProfile
+from t2t_mdao.components.electrical.power_balance import ElectricalPowerBalance
+from t2t_mdao.components.vehicle.fuel_consumption import FuelConsumption
+from t2t_mdao.components.vehicle.segment_profile import SegmentProfile
 from t2t_mdao.mission import DeadState
 
 NN = 5
@@ -76,7 +76,7 @@ def test_dead_state_modes():
 
 
 def test_systems_drag_and_pumping_power():
-    from t2t_mdao.components.systems_power import PumpingPower, SystemsDrag
+    from t2t_mdao.components.thermal.systems_power import PumpingPower, SystemsDrag
 
     prob = _run(SystemsDrag(num_nodes=NN, ram_flows=("W_a",), forces=("F_b",)), V=230.0,
                 W_a=np.linspace(1, 3, NN), F_b=500.0)
@@ -87,7 +87,7 @@ def test_systems_drag_and_pumping_power():
                              efficiency=0.7),
                 mdot=[[3.0, 1.8]] * NN, dP=[[3.0e4, 2.0e4]] * NN, T_in=[[280.0, 320.0]] * NN,
                 P_in=[[7.0e4, 3.0e5]] * NN, P_amb=5.0e4)
-    from t2t_mdao.components.fluids import FLUIDS
+    from t2t_mdao.components.properties.fluids import FLUIDS
 
     rho_air = FLUIDS["air"].rho(280.0, 7.0e4)[0]
     rho_pao = FLUIDS["pao"].rho(320.0)[0]
@@ -97,7 +97,7 @@ def test_systems_drag_and_pumping_power():
 
 
 def test_cooling_air_fan():
-    from t2t_mdao.components.systems_power import CoolingAirFan
+    from t2t_mdao.components.thermal.systems_power import CoolingAirFan
 
     # ram gives 60 kPa against 24 kPa ambient; the drop at inlet pressure P is C/P
     C = np.array([2.0e4 * 6.0e4, 5.0e4 * 6.0e4])  # 20 kPa and 50 kPa at 60 kPa inlet
@@ -110,8 +110,8 @@ def test_cooling_air_fan():
 
 
 def test_bleed_conditioning():
-    from t2t_mdao.components.bleed import BleedConditioning
-    from t2t_mdao.components.fluids import FLUIDS
+    from t2t_mdao.components.thermal.bleed import BleedConditioning
+    from t2t_mdao.components.properties.fluids import FLUIDS
 
     # HPC exit at 30 bar / 780 K (low altitude) and 8 bar / 520 K: regulated to the limits
     prob = _run(BleedConditioning(num_nodes=2, T_max=450.0, P_max=3.5e5),
@@ -127,7 +127,7 @@ def test_bleed_conditioning():
 
 
 def test_mission_maximum():
-    from t2t_mdao.components.mission_limits import MissionMaximum
+    from t2t_mdao.components.mission_aggregates import MissionMaximum
 
     rng = np.random.default_rng(3)
     x = [300.0 + 20.0 * rng.random((n, 1)) for n in (7, 4, 9)]

@@ -146,7 +146,7 @@ def test_exchanger_entropy_generation_equals_its_flow_entropy_change(short_missi
     # fluid property functions (liquids: + v dP / T), independent of the exchanger's own
     # cell-by-cell sign-definite forms; 1e-3 of the flow entropy change (the transient
     # model's axial discretization and its mean-density pressure term)
-    from t2t_mdao.components.fluids import get_fluid
+    from t2t_mdao.components.properties.fluids import get_fluid
 
     prob, case = short_mission
     for seg in case.segments:

@@ -1,15 +1,14 @@
 """The propulsion subsystem (T2T-SPEC 4): partials, physics, trends and limits."""
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials
 
-from t2t_mdao.components import turbofan as tf
-from t2t_mdao.components.fluids import JP8, Air
+from t2t_mdao.components.propulsion import turbofan as tf
+from t2t_mdao.components.properties.fluids import JP8, Air
 
 P = tf.DEFAULT_PARAMETERS
 DZ = tf.design_turbofan()
@@ -86,7 +85,7 @@ def test_off_design_reproduces_the_design_point():
 
 
 def test_parameters_case_file_and_validation(tmp_path):
-    case = Path(tf.__file__).resolve().parent.parent / "cases" / "engine.toml"
+    case = tf.ENGINE_CASE
     assert tf.load_engine_parameters(case) == tf.DEFAULT_PARAMETERS
     assert set(tf.TurbofanParameters.describe()) == {f.name for f in dataclasses.fields(P)}
     f = tmp_path / "e.toml"

@@ -24,7 +24,7 @@ import math
 import numpy as np
 import pytest
 
-from t2t_mdao.components import turbofan as tf
+from t2t_mdao.components.propulsion import turbofan as tf
 
 pyc = pytest.importorskip("pycycle.api")
 om = pytest.importorskip("openmdao.api")

@@ -9,7 +9,7 @@ balance is exact and every loop balance can be checked to round-off.
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.thermo import get_medium
+from t2t_mdao.components.properties.media import get_medium
 
 
 #: HX design points (T2T-SPEC 6): media (cold, hot), T_cold, mdot_cold, T_hot, mdot_hot, Q.
@@ -164,8 +164,8 @@ def closed_loop(kind, nn, cond, params=None, time=2000.0, T_tank=300.0, m_fuel=2
     Every input is set for the flight condition ``cond`` (same at every node) and the test
     loads; states are left at their defaults (call ``solve_equilibrium`` to settle them).
     """
-    from t2t_mdao.components.aptms import AptmsGroup
-    from t2t_mdao.components.ftms import FtmsGroup
+    from t2t_mdao.components.thermal.aptms import AptmsGroup
+    from t2t_mdao.components.thermal.ftms import FtmsGroup
     prob = om.Problem(reports=False)
     m = prob.model
     if kind == "aptms":

@@ -31,10 +31,11 @@ Choices and deviations:
 import numpy as np
 import openmdao.api as om
 
-from .controllers import PIController, SetPoints
-from .thermal_components import HeatLoad, HxPort, LiquidReservoir, RamAir, StreamMixer
-from .thermal_parameters import FtmsParameters
-from .thermo import get_medium, smooth_max
+from t2t_mdao.components.thermal.controllers import PIController, SetPoints
+from t2t_mdao.components.thermal.elements import HeatLoad, HxPort, LiquidReservoir, RamAir, StreamMixer
+from t2t_mdao.components.thermal.parameters import FtmsParameters
+from t2t_mdao.components.properties.media import get_medium
+from t2t_mdao.components.smooth import smooth_max
 
 
 def _nodes(comp):
@@ -400,7 +401,7 @@ class FtmsFlows(om.ExplicitComponent):
 
     def _density_ratio(self, inputs):
         """Ram-air density over rho_ref (ideal gas) and its T and P derivatives."""
-        from .constants import R_AIR
+        from t2t_mdao.components.constants import R_AIR
 
         T, P = inputs["T_ram"], inputs["P_ram"]
         d = P / (R_AIR * T * self.options["params"].pao.rho_ref)

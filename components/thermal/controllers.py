@@ -20,7 +20,7 @@ plant (see :mod:`.thermal_parameters`).
 import numpy as np
 import openmdao.api as om
 
-from .thermo import smooth_clip, smooth_step
+from t2t_mdao.components.smooth import smooth_clip, smooth_step
 
 
 class SmoothSaturation(om.ExplicitComponent):

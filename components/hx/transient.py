@@ -72,13 +72,13 @@ import warnings
 import numpy as np
 import openmdao.api as om
 
-from .constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
-from .heat_transfer_correlations import CORRELATIONS, film_coefficient, side_properties
-from .hx_sparse import PartialValues, SparsePartials
-from .hx_thermo import (cp_polynomials, cp_value, enthalpy_difference,
+from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
+from t2t_mdao.components.hx.film_correlations import CORRELATIONS, film_coefficient, side_properties
+from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
+from t2t_mdao.components.hx.thermo import (cp_polynomials, cp_value, enthalpy_difference,
                         mixing_entropy, resolve_fluid)
-from .osf_correlations import MB_F, blended_power_law
-from .thermo import softplus
+from t2t_mdao.components.hx.osf_correlations import MB_F, blended_power_law
+from t2t_mdao.components.smooth import softplus
 
 #: Saturation of the cell exponent G/C (see the module docstring).
 N_SAT, N_SAT_POWER = 16.0, 8
@@ -768,7 +768,7 @@ class HXOutletsAndDuty(_HXBase):
         ``dP P_in``: with the gas density at the inlet pressure (the default), a gas side's
         pressure drop is inversely proportional to its inlet pressure, so this product does
         not depend on it; a fan upstream can then find its exit pressure in closed form
-        (:class:`~t2t_mdao.components.systems_power.CoolingAirFan`).
+        (:class:`~t2t_mdao.components.thermal.systems_power.CoolingAirFan`).
     """
 
     def setup(self):

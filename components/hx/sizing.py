@@ -26,10 +26,10 @@ oversizes the C_max side.
 import numpy as np
 import openmdao.api as om
 
-from .constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD
-from .fluids import FluidProperties
-from .osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
-from .plate_fin_geometry import FIN_DIMENSIONS, PlateFinGeometry
+from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD
+from t2t_mdao.components.properties.fluids import FluidProperties
+from t2t_mdao.components.hx.osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
+from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS, PlateFinGeometry
 
 #: Sign of the temperature change of each side along the flow: cold heats, hot cools.
 SIDE_SIGN = np.array([1.0, -1.0])

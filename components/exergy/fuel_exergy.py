@@ -23,7 +23,7 @@ as a vapour (the tabulated formation data are gas-phase values); the term in
 import numpy as np
 import openmdao.api as om
 
-from .constants import LHV_JP8, P_STD, R_UNIVERSAL, T_STD
+from t2t_mdao.components.constants import LHV_JP8, P_STD, R_UNIVERSAL, T_STD
 
 # formation data at 298.15 K, J/mol
 DH_F = {"CO2": -393.51e3, "H2O": -241.826e3}

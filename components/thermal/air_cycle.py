@@ -15,8 +15,10 @@ Power is ``mdot |h_2 - h_1|``, entropy generation ``mdot (s_2 - s_1) >= 0``.
 import numpy as np
 import openmdao.api as om
 
-from .fluids import T_REF
-from .thermo import LHV_JP8, get_medium, smooth_max
+from t2t_mdao.components.properties.fluids import T_REF
+from t2t_mdao.components.constants import LHV_JP8
+from t2t_mdao.components.properties.media import get_medium
+from t2t_mdao.components.smooth import smooth_max
 
 
 def _nodes(comp):

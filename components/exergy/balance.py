@@ -18,7 +18,7 @@ losses.
 import numpy as np
 import openmdao.api as om
 
-from .constants import G0
+from t2t_mdao.components.constants import G0
 
 #: Subsystems whose destruction rates are summed (promoted input names Xdot_des_<name>).
 SUBSYSTEMS = ("PS", "AVS", "APTMS", "FTMS")

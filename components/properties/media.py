@@ -1,4 +1,4 @@
-"""Thermodynamic helpers of the thermal subsystems (APTMS, FTMS): media and smooth functions.
+"""Working media of the thermal subsystems (APTMS, FTMS): enthalpy, entropy and inverses.
 
 Every function is vectorized, returns its value together with its analytic derivative(s),
 and is complex-step safe (no ``abs``, ``max`` or branches on values; ``np.where`` only on
@@ -10,11 +10,13 @@ A *medium* gives the specific enthalpy ``h(T)`` (J/kg, zero at ``T_REF``), the s
 entropy ``s(T, P)`` (J/(kg K), zero at ``T_REF``, ``P_STD``) and their inverses:
 
 * ``'air'``: dry air as an ideal gas with the NASA-polynomial ``c_p(T)`` of
-  :mod:`.fluids` (valid 200-1000 K); used for fan air, bleed air and the air cycle;
+  :mod:`~t2t_mdao.components.properties.fluids` (valid 200-1000 K); used for fan air, bleed
+  air and the air cycle;
 * ``'combustion_gas'``: the IPP's hot gas, an ideal gas of constant ``c_p = 1,150 J/(kg K)``
   and the gas constant of air (``gamma = 1.333``; the usual hot-section values of
   Saravanamuttoo et al., *Gas Turbine Theory*), because the air polynomials stop at 1000 K;
-* ``'pao'`` and ``'jp8'``: the incompressible liquids of :mod:`.fluids` (linear ``c_p``).
+* ``'pao'`` and ``'jp8'``: the incompressible liquids of
+  :mod:`~t2t_mdao.components.properties.fluids` (linear ``c_p``).
 
 Temperatures are recovered from enthalpy (``T_from_h``) or from the temperature part of the
 entropy (``T_from_s0``) by a fixed number of Newton steps from a good start: quadratic
@@ -26,57 +28,11 @@ are exact. Analytic partials of the inverse follow from the implicit-function th
 
 import numpy as np
 
-from .constants import P_STD, R_AIR
-from .fluids import T_REF, get_fluid
+from t2t_mdao.components.constants import P_STD, R_AIR
+from t2t_mdao.components.properties.fluids import T_REF, get_fluid
 
-#: Lower heating value of JP-8, J/kg (T2T-SPEC 8: 43.2 MJ/kg). It belongs in
-#: :mod:`.constants`; it is defined here until that file is opened for the thermal work.
-LHV_JP8 = 43.2e6
 
 _NEWTON_STEPS = 6
-
-
-# ------------------------------------------------------------------------------------------
-# smooth, complex-safe elementary functions
-# ------------------------------------------------------------------------------------------
-def _real(x):
-    return np.real(x) if np.iscomplexobj(x) else x
-
-
-def softplus(x, width):
-    """``width ln(1 + exp(x/width))`` (a smooth ``max(x, 0)``) and its derivative."""
-    z = np.asarray(x) / width
-    pos = _real(z) > 0.0
-    zn = np.where(pos, -z, z)  # argument of exp is always <= 0 in real part: no overflow
-    e = np.exp(zn)
-    val = width * (np.where(pos, z, 0.0 * z) + np.log1p(e))
-    sig = np.where(pos, 1.0 / (1.0 + e), e / (1.0 + e))
-    return val, sig
-
-
-def smooth_clip(x, lo, hi, width):
-    """Smooth clipping of ``x`` to ``[lo, hi]``: ``lo + sp(x - lo) - sp(x - hi)``.
-
-    ``sp`` is :func:`softplus` of the given ``width``. The result lies strictly inside
-    ``(lo, hi)``, differs from ``x`` by less than ``width exp(-d/width)`` at a distance ``d``
-    from both limits, and its slope falls smoothly from 1 to 0 over a few ``width`` at each
-    limit. Returns ``(value, d value/dx)``.
-    """
-    a, da = softplus(x - lo, width)
-    b, db = softplus(x - hi, width)
-    return lo + a - b, da - db
-
-
-def smooth_max(x, floor, width):
-    """Smooth ``max(x, floor)`` from above: ``floor + sp(x - floor)`` (always >= both)."""
-    a, da = softplus(x - floor, width)
-    return floor + a, da
-
-
-def smooth_step(t, t_step, width):
-    """``0.5 (1 + tanh((t - t_step)/width))`` and its derivative (a C-infinity step)."""
-    th = np.tanh((t - t_step) / width)
-    return 0.5 * (1.0 + th), 0.5 * (1.0 - th**2) / width
 
 
 # ------------------------------------------------------------------------------------------
@@ -138,7 +94,7 @@ class Medium:
 
 
 class _FluidMedium(Medium):
-    """A medium backed by a :mod:`.fluids` fluid (air, PAO, JP-8)."""
+    """A medium backed by a :mod:`~t2t_mdao.components.properties.fluids` fluid (air, PAO, JP-8)."""
 
     def __init__(self, fluid_name):
         self.fluid = get_fluid(fluid_name)
@@ -194,5 +150,4 @@ def get_medium(name, **kwargs):
     return _MEDIA[key]
 
 
-__all__ = ["softplus", "smooth_clip", "smooth_max", "smooth_step", "Medium", "ConstantCpGas",
-           "get_medium", "T_REF", "LHV_JP8"]
+__all__ = ["Medium", "ConstantCpGas", "get_medium", "T_REF"]

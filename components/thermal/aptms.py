@@ -25,7 +25,7 @@ Choices and deviations (documented in the parameters too):
 * The IPP shaft carries a starter-generator/accessory load ``P_ipp_load`` (input): without
   it the cooling turbine and the bleed air's own expansion would drive the compressor and
   the IPP would burn no fuel. In the mission it is the IPP generator's share of the
-  electrical demand (``components/electrical.py``), the calibration knob of the IPP fuel.
+  electrical demand (``components/electrical/power_balance.py``), the calibration knob of the IPP fuel.
 * The turbine exhausts to a conditioned-air plenum at ``max(P_amb, P_cabin_min) + dP``
   (smooth max), the IPP power turbine to ``exhaust_pressure_ratio * P_amb``.
 * The VCS is in the FTMS group (it sits on the fuel recirculation line); its condenser fan
@@ -38,11 +38,11 @@ Choices and deviations (documented in the parameters too):
 import numpy as np
 import openmdao.api as om
 
-from .air_cycle import CompressorMap, IPPCombustor, ShaftDynamics, Turbomachine
-from .controllers import PIController, SetPoints
-from .thermal_components import AeroHeating, AirCooledMass, HeatLoad, HxPort, LiquidReservoir, StreamMixer
-from .thermal_parameters import AptmsParameters
-from .thermo import smooth_max
+from t2t_mdao.components.thermal.air_cycle import CompressorMap, IPPCombustor, ShaftDynamics, Turbomachine
+from t2t_mdao.components.thermal.controllers import PIController, SetPoints
+from t2t_mdao.components.thermal.elements import AeroHeating, AirCooledMass, HeatLoad, HxPort, LiquidReservoir, StreamMixer
+from t2t_mdao.components.thermal.parameters import AptmsParameters
+from t2t_mdao.components.smooth import smooth_max
 
 
 class AptmsFlows(om.ExplicitComponent):
@@ -149,7 +149,7 @@ class AptmsFlows(om.ExplicitComponent):
 
     def _density_ratio(self, inputs):
         """Cooling-air density over rho_ref (ideal gas) and its T and P derivatives."""
-        from .constants import R_AIR
+        from t2t_mdao.components.constants import R_AIR
 
         rr = self.options["params"].cooling_air.rho_ref
         T, P = inputs["T_cooling_air"], inputs["P_cooling_air"]

@@ -25,7 +25,7 @@ from math import comb
 
 import numpy as np
 
-from .fluids import T_REF, Fluid, get_fluid
+from t2t_mdao.components.properties.fluids import T_REF, Fluid, get_fluid
 
 _POLY_DEGREE_MAX = 4
 

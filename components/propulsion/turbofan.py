@@ -112,8 +112,8 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from .constants import LHV_JP8, P_STD, R_UNIVERSAL
-from .fluids import JP8
+from t2t_mdao.components.constants import LHV_JP8, P_STD, R_UNIVERSAL
+from t2t_mdao.components.properties.fluids import JP8
 
 #: Molar masses, kg/mol: dry air (N2 0.78084, O2 0.20946, Ar + CO2 0.0097, as fluids.Air)
 #: and the C12H23 fuel surrogate (IUPAC 2013 standard atomic weights).
@@ -240,8 +240,9 @@ class TurbofanParameters:
 
 
 DEFAULT_PARAMETERS = TurbofanParameters()
-#: The case file that documents and overrides the engine parameters.
-ENGINE_CASE = Path(__file__).resolve().parent.parent / "cases" / "engine.toml"
+#: The case file that documents and overrides the engine parameters (``cases/`` of the
+#: repository beside ``components/``, or ``t2t_mdao/cases/`` of an installed package).
+ENGINE_CASE = Path(__file__).resolve().parents[2] / "cases" / "engine.toml"
 
 
 def load_engine_parameters(source=None):

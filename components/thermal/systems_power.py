@@ -3,7 +3,7 @@
 import numpy as np
 import openmdao.api as om
 
-from .fluids import get_fluid
+from t2t_mdao.components.properties.fluids import get_fluid
 
 
 class SystemsDrag(om.ExplicitComponent):
@@ -170,7 +170,7 @@ class PumpingPower(om.ExplicitComponent):
 
 def _softplus(x, width):
     """``width ln(1 + exp(x/width))`` and its derivative (complex-safe, no overflow)."""
-    from .thermo import softplus
+    from t2t_mdao.components.smooth import softplus
 
     return softplus(x, width)
 

@@ -15,7 +15,7 @@ the drag of a wing at ``CL_max``.
 import numpy as np
 import openmdao.api as om
 
-from .constants import G0
+from t2t_mdao.components.constants import G0
 
 
 def smooth_floor(x, floor, p=4.0):

@@ -11,7 +11,7 @@ FTMS.
 import numpy as np
 import openmdao.api as om
 
-from .thermo import softplus
+from t2t_mdao.components.smooth import softplus
 
 #: The duty-cycle electrical loads (REPS and HPEAS tables).
 DUTY_LOADS = ("P_elec", "P_actuator")

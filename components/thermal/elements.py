@@ -20,9 +20,9 @@ rate ``Sgen`` (W/K, >= 0) for the exergy analysis.
 import numpy as np
 import openmdao.api as om
 
-from .constants import COLD, HOT
-from .fluids import get_fluid
-from .thermo import get_medium
+from t2t_mdao.components.constants import COLD, HOT
+from t2t_mdao.components.properties.fluids import get_fluid
+from t2t_mdao.components.properties.media import get_medium
 
 #: Lower bound of the flows handed to an exchanger, kg/s (solver iterates only).
 MDOT_MIN = 1.0e-4

@@ -17,7 +17,7 @@ generation of throttling and precooling, with the heat rejected at the ambient t
 import numpy as np
 import openmdao.api as om
 
-from .fluids import get_fluid
+from t2t_mdao.components.properties.fluids import get_fluid
 
 
 def smooth_min(x, c, p=12.0):

@@ -1,0 +1,1 @@
+"""Electrical power subsystem (REPS): who supplies the electrical loads (generators, IPP)."""

@@ -1,0 +1,1 @@
+"""Propulsion subsystem (PS): the two-spool mixed-flow turbofan."""

@@ -1,0 +1,48 @@
+"""Smooth, complex-step-safe elementary functions (a smooth ``max``, clip and step).
+
+Every function is vectorized, returns its value together with its analytic derivative, and
+is complex-step safe (no ``abs``, ``max`` or branches on values; ``np.where`` only on the
+real part, with both branches analytic).
+"""
+
+import numpy as np
+
+
+def _real(x):
+    return np.real(x) if np.iscomplexobj(x) else x
+
+
+def softplus(x, width):
+    """``width ln(1 + exp(x/width))`` (a smooth ``max(x, 0)``) and its derivative."""
+    z = np.asarray(x) / width
+    pos = _real(z) > 0.0
+    zn = np.where(pos, -z, z)  # argument of exp is always <= 0 in real part: no overflow
+    e = np.exp(zn)
+    val = width * (np.where(pos, z, 0.0 * z) + np.log1p(e))
+    sig = np.where(pos, 1.0 / (1.0 + e), e / (1.0 + e))
+    return val, sig
+
+
+def smooth_clip(x, lo, hi, width):
+    """Smooth clipping of ``x`` to ``[lo, hi]``: ``lo + sp(x - lo) - sp(x - hi)``.
+
+    ``sp`` is :func:`softplus` of the given ``width``. The result lies strictly inside
+    ``(lo, hi)``, differs from ``x`` by less than ``width exp(-d/width)`` at a distance ``d``
+    from both limits, and its slope falls smoothly from 1 to 0 over a few ``width`` at each
+    limit. Returns ``(value, d value/dx)``.
+    """
+    a, da = softplus(x - lo, width)
+    b, db = softplus(x - hi, width)
+    return lo + a - b, da - db
+
+
+def smooth_max(x, floor, width):
+    """Smooth ``max(x, floor)`` from above: ``floor + sp(x - floor)`` (always >= both)."""
+    a, da = softplus(x - floor, width)
+    return floor + a, da
+
+
+def smooth_step(t, t_step, width):
+    """``0.5 (1 + tanh((t - t_step)/width))`` and its derivative (a C-infinity step)."""
+    th = np.tanh((t - t_step) / width)
+    return 0.5 * (1.0 + th), 0.5 * (1.0 - th**2) / width
