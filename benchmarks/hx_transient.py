@@ -23,11 +23,9 @@ import numpy as np  # noqa: E402
 import openmdao.api as om  # noqa: E402
 
 from t2t_mdao.components.hx.lumped import LumpedHX  # noqa: E402
-from t2t_mdao.components.hx.transient import (TransientOSFHX,  # noqa: E402
-                                              transient_hx_steady_state)
+from t2t_mdao.components.hx.transient import TransientOSFHX, transient_hx_steady_state  # noqa: E402
 from t2t_mdao.data import read_design_points  # noqa: E402
-from t2t_mdao.hx_transient_study import (build_single_hx_problem,  # noqa: E402
-                                         global_sizing_geometry)
+from t2t_mdao.hx_transient_study import build_single_hx_problem, global_sizing_geometry  # noqa: E402
 
 
 def _timeit(fn, repeat):

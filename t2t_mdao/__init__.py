@@ -34,12 +34,16 @@ warnings.filterwarnings("ignore", message=".*INF_BOUND.*")
 # treats the phases (and, with them, the model) as atomic for derivatives: by design, and
 # said at the set-up of every optimization in a 14-line warning
 warnings.filterwarnings("ignore", message=".*nonlinear solver that computes gradients")
+# a phase that reaches the round-off floor of its residual stalls (t2t_mdao/solvers.py
+# PhaseNewton floor_atol, counted as round_off_stops); OpenMDAO takes a third stalled
+# iteration for a bound violation and says so in a 4-line warning naming no bound
+warnings.filterwarnings("ignore", message="Your model has stalled three times")
 
+from .compare import compare_runs  # noqa: E402,F401
 from .hx_sizing import build_hx_sizing_problem, load_sizing_case, size_hx  # noqa: E402,F401
+from .optimize import build_optimization_problem, optimize_case  # noqa: E402,F401
 from .problems import build_mission_problem, initialize_mission  # noqa: E402,F401
 from .run import run_case  # noqa: E402,F401
-from .optimize import build_optimization_problem, optimize_case  # noqa: E402,F401
-from .compare import compare_runs  # noqa: E402,F401
 
 __all__ = ["size_hx", "build_hx_sizing_problem", "load_sizing_case", "run_case",
            "build_mission_problem", "initialize_mission", "optimize_case",

@@ -76,7 +76,9 @@ class Field:
             raise UserInputError(f"{where}{name} = {value!r} has the wrong type; "
                                  f"{self.range_text(name)}")
         if isinstance(value, float) and not math.isfinite(value):
-            raise UserInputError(f"{where}{name} = {value!r} is not finite; {self.range_text(name)}")
+            raise UserInputError(
+                f"{where}{name} = {value!r} is not finite; {self.range_text(name)}"
+            )
         if self.choices is not None and value not in self.choices:
             raise UserInputError(f"{where}{name} = {value!r} is not allowed; "
                                  f"{self.range_text(name)}")

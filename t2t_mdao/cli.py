@@ -72,11 +72,13 @@ def _cmd_compare(args):
 
 def format_summary(summary):
     """A few lines of a mission summary for the terminal."""
-    lines = [f"case {summary['case']} ({summary['hx_model']}): {summary['mission_duration_s']:.0f} s "
-             f"mission, solved in {summary['wall_s']:.1f} s",
-             f"  fuel total {summary['fuel_total_kg']:.1f} kg (engines {summary['fuel_engine_kg']:.1f}"
-             f", IPP {summary['fuel_ipp_kg']:.1f})",
-             f"  max thrust shortfall {summary['thrust_shortfall_max_N']:.1f} N"]
+    lines = [
+        f"case {summary['case']} ({summary['hx_model']}): {summary['mission_duration_s']:.0f} s "
+        f"mission, solved in {summary['wall_s']:.1f} s",
+        f"  fuel total {summary['fuel_total_kg']:.1f} kg (engines {summary['fuel_engine_kg']:.1f}"
+        f", IPP {summary['fuel_ipp_kg']:.1f})",
+        f"  max thrust shortfall {summary['thrust_shortfall_max_N']:.1f} N",
+    ]
     if "max_K" in summary:
         lines.append("  max temperatures: " + ", ".join(f"{k} {v:.1f} K"
                                                          for k, v in summary["max_K"].items()))

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from t2t_mdao.components.constants import DEFAULT_DESIGN_PRESSURE
-from t2t_mdao.components.properties.fluids import FLUIDS
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
+from t2t_mdao.components.properties.fluids import FLUIDS
 
 from .errors import UserInputError
 
@@ -105,7 +105,9 @@ def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressure
                 raise UserInputError(f"{path}: {where} {side}_fluid = {name!r} is unknown; "
                                      f"allowed: {', '.join(FLUIDS)}")
             fluids.append(name)
-        T_in = np.array([_number(row, f"T_{s}_K", path, where, positive=True) for s in ("cold", "hot")])
+        T_in = np.array(
+            [_number(row, f"T_{s}_K", path, where, positive=True) for s in ("cold", "hot")]
+        )
         mdot = np.array([_number(row, f"mdot_{s}_kg_s", path, where, positive=True)
                          for s in ("cold", "hot")])
         Q = _number(row, "Q_design_W", path, where, positive=True)
@@ -118,7 +120,9 @@ def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressure
         if T_in[1] <= T_in[0]:
             raise UserInputError(f"{path}: {where} T_hot_K = {T_in[1]:g} must exceed "
                                  f"T_cold_K = {T_in[0]:g}")
-        P = np.array([gas_pressure if FLUIDS[f].is_gas else DEFAULT_DESIGN_PRESSURE for f in fluids])
+        P = np.array(
+            [gas_pressure if FLUIDS[f].is_gas else DEFAULT_DESIGN_PRESSURE for f in fluids]
+        )
         if pressures and hx_id in pressures:
             P = np.asarray(pressures[hx_id], dtype=float)
         points[hx_id] = DesignPoint(id=hx_id, name=str(row.get("name", f"HX {hx_id}")).strip(),
@@ -183,7 +187,9 @@ def read_jp8_surrogate(path=None, thermo_path=None):
     from t2t_mdao.components.exergy.fuel_exergy import SurrogateFuel
 
     rows = _read_csv(path or data_path("jp8_surrogate.csv"))
-    thermo = {r["compound"]: r for r in _read_csv(thermo_path or data_path("jp8_surrogate_thermo.csv"))}
+    thermo = {
+        r["compound"]: r for r in _read_csv(thermo_path or data_path("jp8_surrogate_thermo.csv"))
+    }
     for r in rows:
         if r["compound"] not in thermo:
             raise UserInputError(f"jp8 surrogate: no formation enthalpy for {r['compound']} in "

@@ -18,8 +18,6 @@ optimizer iterations under ``start_<k>`` / ``local`` prefixes) readable with
 ``om.CaseReader``, and writes an N2 diagram of its problem.
 """
 
-import json
-import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,15 +25,18 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import (DEFAULT_DESIGN_PRESSURE, DEFAULT_ETA_0,
-                                           DEFAULT_MATERIAL, MATERIALS)
-from t2t_mdao.components.properties.fluids import get_fluid
-from t2t_mdao.components.hx.sizing import (FIN_EFFICIENCY_MODES, NTU_SPLITS, HXSizing,
-                                           InfeasibleDutyError)
+from t2t_mdao.components.constants import (
+    DEFAULT_DESIGN_PRESSURE,
+    DEFAULT_ETA_0,
+    DEFAULT_MATERIAL,
+    MATERIALS,
+)
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
+from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS, HXSizing
+from t2t_mdao.components.properties.fluids import get_fluid
 
 from .casefile import Field, read_toml, resolve_path, validate
-from .data import SIZING_VARIABLES, DesignPoint, SizingBounds, cases_dir, read_bounds, read_design_points
+from .data import SIZING_VARIABLES, cases_dir, read_bounds, read_design_points
 from .drivers import make_optimizer_driver
 from .errors import UserInputError
 from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir

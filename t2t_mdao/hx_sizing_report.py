@@ -40,8 +40,12 @@ def plot_fin_efficiency_comparison(fixed, variable, path, method="global"):
     ids = [i for i in fixed if i in variable and method in fixed[i] and method in variable[i]]
     x = np.arange(len(ids))
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    for k, (label, res) in enumerate((("fixed eta_0", fixed), ("variable fin efficiency", variable))):
-        bars = ax.bar(x + (k - 0.5) * 0.4, [res[i][method]["mass_kg"] for i in ids], 0.4, label=label)
+    for k, (label, res) in enumerate(
+        (("fixed eta_0", fixed), ("variable fin efficiency", variable))
+    ):
+        bars = ax.bar(
+            x + (k - 0.5) * 0.4, [res[i][method]["mass_kg"] for i in ids], 0.4, label=label
+        )
         ax.bar_label(bars, fmt="%.3g", fontsize=7)
     ax.set_xticks(x, [f"{i}\n{fixed[i]['name']}" for i in ids], fontsize=8)
     ax.set_ylabel(f"{method} optimum mass, kg")

@@ -28,12 +28,17 @@ import openmdao.api as om
 from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import film_coefficient, side_properties
 from t2t_mdao.components.hx.lumped import LumpedHX, lumped_hx_steady_state
-from t2t_mdao.components.hx.transient import (DEFAULT_N_AXIAL, STATIC_INPUTS, TransientOSFHX,
-                                              _saturate, resolve_dynamic,
-                                              transient_hx_steady_state)
+from t2t_mdao.components.hx.transient import (
+    DEFAULT_N_AXIAL,
+    STATIC_INPUTS,
+    TransientOSFHX,
+    _saturate,
+    resolve_dynamic,
+    transient_hx_steady_state,
+)
 
-from .errors import UserInputError
 from .data import SIZING_VARIABLES
+from .errors import UserInputError
 from .hx_sizing import build_hx_sizing_problem, load_sizing_case, run_global
 from .output import atomic_write_json, prepare_out_dir
 

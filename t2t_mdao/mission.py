@@ -8,18 +8,18 @@ phase needs (vehicle data, the heat-exchanger masses and sizes) are trajectory p
 fed from a pre-mission group, which is where the heat-exchanger design variables live.
 """
 
+import dymos as dm
 import numpy as np
 import openmdao.api as om
-import dymos as dm
 from dymos.models.atmosphere import USatm1976Comp
 
-from t2t_mdao.components.vehicle.air_vehicle import AirVehicle
+from t2t_mdao.components.constants import P_STD, T_STD
 from t2t_mdao.components.electrical.power_balance import DUTY_LOADS, ElectricalPowerBalance
 from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction, VehicleExergyBalance
 from t2t_mdao.components.exergy.fuel_exergy import FuelExergy
+from t2t_mdao.components.vehicle.air_vehicle import AirVehicle
 from t2t_mdao.components.vehicle.fuel_consumption import FuelConsumption
 from t2t_mdao.components.vehicle.segment_profile import SegmentProfile
-from t2t_mdao.components.constants import P_STD, T_STD
 from t2t_mdao.solvers import ErrorBackoffLS, FullStep, PhaseNewton
 
 #: Descriptions of the duty-cycle signals (column names of the duty tables).
@@ -130,7 +130,8 @@ ENGINE_OUTPUTS = (("fuel_flow_total", "fuel_flow_engines"), ("thrust_total", "th
 
 
 def turbofan_builder(num_nodes, case):
-    """The four installed turbofans of a case (:class:`~t2t_mdao.components.propulsion.turbofan.Turbofan`).
+    """The four installed turbofans of a case
+    (:class:`~t2t_mdao.components.propulsion.turbofan.Turbofan`).
 
     Per-engine outputs are promoted as ``engine.<name>``; the installed totals and the
     states the thermal subsystems need are promoted under the names of :data:`ENGINE_OUTPUTS`.
@@ -318,7 +319,8 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None
         predictor = ({"sub_solves": sol["predictor_sub_solves"], "atol": sol["predictor_atol"],
                       "maxiter": sol["predictor_maxiter"]} if nested and sol["predictor"]
                      else None)
-        newton = PhaseNewton(log=log, predictor=predictor, solve_subsystems=True,
+        newton = PhaseNewton(log=log, predictor=predictor, floor_atol=sol["newton_floor_atol"],
+                             solve_subsystems=True,
                              max_sub_solves=sol["newton_maxiter"], maxiter=sol["newton_maxiter"],
                              atol=sol["newton_atol"], rtol=sol["newton_rtol"],
                              stall_limit=5, iprint=-1, err_on_non_converge=True)

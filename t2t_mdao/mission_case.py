@@ -33,7 +33,8 @@ MISSION_SCHEMA = {
         "segment_length_s": Field(float, 100.0, lo=5.0, hi=5000.0,
                                   doc="target length of a collocation segment, s"),
         "min_segments": Field(int, 4, lo=1, hi=1000,
-                              doc="minimum segments per phase (segment 1, 78 s from Mach 0, needs 4)"),
+                              doc="minimum segments per phase (segment 1, 78 s from Mach 0, "
+                                  "needs 4)"),
         "order": Field(int, 3, choices=(3, 5, 7), doc="Gauss-Lobatto transcription order"),
         "acceleration_term": Field(bool, False,
                                    doc="add m dV/dt to the thrust requirement (T2T-SPEC 3)"),
@@ -79,6 +80,11 @@ MISSION_SCHEMA = {
         "newton_maxiter": Field(int, 50, lo=1, hi=1000, doc="Newton iterations per phase"),
         "newton_atol": Field(float, 1e-8, lo=0.0, hi=1.0, lo_open=True, doc="Newton atol"),
         "newton_rtol": Field(float, 1e-10, lo=0.0, hi=1.0, lo_open=True, doc="Newton rtol"),
+        "newton_floor_atol": Field(float, 1e-7, lo=0.0, hi=1.0, lo_open=True,
+                                   doc="a phase whose residual norm stalls for 5 iterations "
+                                       "at or below this norm has reached the round-off "
+                                       "floor of its arithmetic and is converged (counted: "
+                                       "round_off_stops); a stall above it fails"),
         "ode_solver": Field(str, "newton", choices=("newton", "none"),
                             doc="thermal cases: a Newton solve of each ODE's own loops (bleed, "
                                 "offtake, fuel temperature, quasi-steady exchangers) inside "
@@ -174,7 +180,8 @@ def read_profile(path):
                                  f"row {k} has segment = {r['segment']!r}")
         dur = _num(r["duration_s"], f"{w} duration_s")
         if dur <= 0:
-            raise UserInputError(f"{w} duration_s = {dur:g} is out of range; allowed duration_s > 0")
+            raise UserInputError(f"{w} duration_s = {dur:g} is out of range; "
+                                 "allowed duration_s > 0")
         mach = tuple(_check(_num(r[f"mach_{e}"], f"{w} mach_{e}"), 0.0, 0.95, f"{w} mach_{e}")
                      for e in ("start", "end"))
         alt = tuple(_check(_num(r[f"alt_{e}_ft"], f"{w} alt_{e}_ft"), -1000.0, 60000.0,

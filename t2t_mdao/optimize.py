@@ -35,8 +35,7 @@ from .mission_case import MissionCase, load_mission_case
 from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
 from .premission import HX_DESIGN_VARIABLES
 from .problems import MISSION_LIMITS, build_mission_problem, initialize_mission
-from .run import (FloatingPointCounter, StepTimer, add_problem_recorder, finish_run,
-                  write_run_files)
+from .run import FloatingPointCounter, StepTimer, add_problem_recorder, finish_run, write_run_files
 from .thermal import HX_IDS
 
 OBJECTIVES = ("fuel", "exergy")
@@ -176,8 +175,8 @@ def center_start(case, opt):
     roughly as L^5, to 10^4-10^7 times the limit there, where the mission cannot be flown.)
     Returns ``{id: {"s": (2,) mm, "L": m}}``.
     """
-    from .problems import hx_inputs
     from .premission import HXDesignBank
+    from .problems import hx_inputs
 
     points, settings, designs = hx_inputs(case)
     (s_lo, s_hi), (L_lo, L_hi) = opt["bounds"]["s"], opt["bounds"]["L"]
@@ -205,8 +204,8 @@ def individual_start(case, opt):
     the mission's design variables; milliseconds per exchanger). Returns
     ``{id: {"s": (2,) mm, "L": m}}`` and the ids that were re-sized.
     """
-    from .problems import hx_inputs
     from .premission import HXDesignBank
+    from .problems import hx_inputs
 
     points, settings, designs = hx_inputs(case)
     (s_lo, s_hi), (L_lo, L_hi) = opt["bounds"]["s"], opt["bounds"]["L"]

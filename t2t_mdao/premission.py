@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.hx.sizing import HXSizing
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
+from t2t_mdao.components.hx.sizing import HXSizing
 
 from .errors import UserInputError
 

@@ -66,7 +66,12 @@ def phase_names(case):
     names = set()
     for abs_name in case.outputs.keys():
         parts = abs_name.split(".")
-        if len(parts) >= 4 and parts[0] == "traj" and parts[2] == "timeseries" and parts[3] == "time":
+        if (
+            len(parts) >= 4
+            and parts[0] == "traj"
+            and parts[2] == "timeseries"
+            and parts[3] == "time"
+        ):
             names.add(parts[1])
     return sorted(names)
 
@@ -198,8 +203,14 @@ def _summary_table(summary):
     if "hx" in summary:
         keys = list(next(iter(summary["hx"].values())))
         head = "<tr><th>HX</th>" + "".join(f"<th>{html.escape(k)}</th>" for k in keys) + "</tr>"
-        body = "".join("<tr><td>" + html.escape(i) + "</td>" + "".join(
-            f"<td>{html.escape(_fmt(r[k]))}</td>" for k in keys) + "</tr>" for i, r in summary["hx"].items())
+        body = "".join(
+            "<tr><td>"
+            + html.escape(i)
+            + "</td>"
+            + "".join(f"<td>{html.escape(_fmt(r[k]))}</td>" for k in keys)
+            + "</tr>"
+            for i, r in summary["hx"].items()
+        )
         out.append(f"<table><caption>Heat exchangers</caption>{head}{body}</table>")
     return "".join(out)
 

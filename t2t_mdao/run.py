@@ -109,12 +109,16 @@ def mission_summary(prob, case, wall_s):
         "fuel_engine_kg": engine,
         "fuel_ipp_kg": ipp,
         "thrust_shortfall_max_N": float(np.max(_phase_values(prob, case, "thrust_shortfall", "N"))),
-        "fuel_remaining_kg": float(prob.get_val(f"traj.{final}.timeseries.m_fuel", units="kg")[-1, 0]),
+        "fuel_remaining_kg": float(
+            prob.get_val(f"traj.{final}.timeseries.m_fuel", units="kg")[-1, 0]
+        ),
         "hx_mass_total_kg": float(prob.get_val("pre_mission.m_hx_total", units="kg")[0]),
         "hx": hx_summary(prob, case),
         **thermal_summary(prob, case),
         **exergy_summary(prob, case),
-        "nodes": int(sum(prob.get_val(f"traj.{s.name}.timeseries.time").size for s in case.segments)),
+        "nodes": int(
+            sum(prob.get_val(f"traj.{s.name}.timeseries.time").size for s in case.segments)
+        ),
         "wall_s": wall_s,
     }
     return summary

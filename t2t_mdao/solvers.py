@@ -37,6 +37,14 @@ case, ``benchmarks/mission.py`` prints the whole mission's counts):
   and one phase evaluation fewer than a hand-over from the predictor.
   On the two segments: 182 evaluations of each exchanger before the three changes, 112 with
   the two line searches, 84 with the predictor as well; the same fuel to 1e-11.
+* :class:`PhaseNewton` accepts a nested solve that has reached the round-off floor of its
+  residual: where the norm stays within ``floor_atol`` of the same level for
+  ``stall_limit`` iterations (OpenMDAO's stall test, absolute) and ends at or below
+  ``floor_atol``, the phase is converged as far as its arithmetic allows. The baseline
+  case's seg10 (the original's lumped exchangers) ends its Newton steps between 1.1e-8 and
+  1.7e-8, against ``newton_atol = 1e-8``, and went on doing so for 50 iterations (150 s)
+  before it failed; it now stops after five. A stall above ``floor_atol`` still fails.
+  ``SolveLog.floor_stops`` counts those solves.
 """
 
 import time
@@ -137,6 +145,8 @@ class SolveLog:
         self.backoffs = 0
         #: predictors that failed (their phase solved from its seeds, nested throughout)
         self.fallbacks = 0
+        #: solves accepted at the round-off floor of their residual (PhaseNewton floor_atol)
+        self.floor_stops = 0
 
     def add(self, phase, iterations, residual, seconds, converged):
         self.records.append((phase, iterations, residual, seconds, converged))
@@ -153,20 +163,22 @@ class SolveLog:
                            for p, n, r, s, ok in recs],
                 "newton_iterations": int(sum(r[1] for r in recs)),
                 "line_search_backoffs": int(self.backoffs),
-                "predictor_fallbacks": int(self.fallbacks)}
+                "predictor_fallbacks": int(self.fallbacks),
+                "round_off_stops": int(self.floor_stops)}
 
     def mark(self):
         """Where the log stands now, for :meth:`since`."""
-        return len(self.records), self.backoffs, self.fallbacks
+        return len(self.records), self.backoffs, self.fallbacks, self.floor_stops
 
     def since(self, mark):
         """What the solves after ``mark`` did: Newton iterations, back-offs, predictor
-        fallbacks and whether every one converged."""
-        n, backoffs, fallbacks = mark
+        fallbacks, round-off stops and whether every one converged."""
+        n, backoffs, fallbacks, floor_stops = mark
         recs = self.records[n:]
         return {"newton_iterations": int(sum(r[1] for r in recs)),
                 "line_search_backoffs": int(self.backoffs - backoffs),
                 "predictor_fallbacks": int(self.fallbacks - fallbacks),
+                "round_off_stops": int(self.floor_stops - floor_stops),
                 "converged": all(r[4] for r in recs)}
 
 
@@ -182,14 +194,24 @@ class PhaseNewton(om.NewtonSolver):
         with the subsystems solved inside, the residual norm where it hands over to the
         nested solve (above the plain Newton norm's round-off floor) and its most
         iterations. None: the nested solve only.
+    floor_atol : float or None
+        The round-off floor accepted as convergence (module docstring): with ``stall_limit``
+        > 0, a nested solve whose norm stalls (within ``floor_atol``) at or below it is
+        converged. None: every stall fails.
     **kwargs
         Options of ``om.NewtonSolver`` (those of the nested solve).
     """
 
-    def __init__(self, log=None, predictor=None, **kwargs):
+    def __init__(self, log=None, predictor=None, floor_atol=None, **kwargs):
         super().__init__(**kwargs)
         self.log = log
         self.predictor = predictor
+        self.floor_atol = floor_atol
+        if floor_atol is not None:
+            # OpenMDAO's stall test: stall_limit iterations whose norms differ from the
+            # first of them by at most floor_atol
+            self.options["stall_tol"] = floor_atol
+            self.options["stall_tol_type"] = "abs"
         #: called once, with no argument, before the next solve (then cleared): how a phase
         #: is seeded from the converged phase before it (t2t_mdao/initial.py)
         self.before_solve = None
@@ -264,6 +286,15 @@ class PhaseNewton(om.NewtonSolver):
             return (norm if norm != 0.0 else 1.0), norm
         return super()._iter_initialize()
 
+    def _at_round_off_floor(self):
+        """True when the solve just failed by a stall at or below ``floor_atol`` (a stall
+        ends the iterations before ``maxiter``; a non-finite norm is never a floor)."""
+        if self.floor_atol is None or self._system().under_complex_step:
+            return False
+        norm = self._iter_get_norm()
+        return (bool(np.isfinite(norm)) and norm <= self.floor_atol
+                and self._iter_count < self.options["maxiter"])
+
     def solve(self):
         self._residuals_current = self._resume = False
         if self.before_solve is not None:
@@ -275,7 +306,13 @@ class PhaseNewton(om.NewtonSolver):
         try:
             if self.predictor is not None and not self._system().under_complex_step:
                 iterations = self._predict()
-            super().solve()
+            try:
+                super().solve()
+            except om.AnalysisError:
+                if not self._at_round_off_floor():
+                    raise
+                if self.log is not None:
+                    self.log.floor_stops += 1
             iterations += self._iter_count
             converged = True
         finally:

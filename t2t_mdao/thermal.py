@@ -28,17 +28,25 @@ default is therefore ram air; ``cooling_air = "fan_bleed"`` restores the referen
 
 import openmdao.api as om
 
-from t2t_mdao.components.thermal.bleed import BleedConditioning
 from t2t_mdao.components.electrical.power_balance import DUTY_LOADS
-from t2t_mdao.components.thermal.aptms import (APTMS_ENTROPY_SOURCES, AptmsGroup,
-                                       aptms_path_constraints, aptms_state_info)
 from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction
-from t2t_mdao.components.thermal.ftms import (FTMS_ENTROPY_SOURCES, FtmsGroup, ftms_path_constraints,
-                                      ftms_state_info)
 from t2t_mdao.components.hx.lumped import LumpedHX
 from t2t_mdao.components.hx.transient import TransientOSFHX
-from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
+from t2t_mdao.components.thermal.aptms import (
+    APTMS_ENTROPY_SOURCES,
+    AptmsGroup,
+    aptms_path_constraints,
+    aptms_state_info,
+)
+from t2t_mdao.components.thermal.bleed import BleedConditioning
+from t2t_mdao.components.thermal.ftms import (
+    FTMS_ENTROPY_SOURCES,
+    FtmsGroup,
+    ftms_path_constraints,
+    ftms_state_info,
+)
 from t2t_mdao.components.thermal.parameters import ThermalParameters
+from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
 
 from .casefile import Field
 from .errors import UserInputError
@@ -54,8 +62,8 @@ SUBSYSTEM_SOURCES = {
 }
 SUBSYSTEM_HX = {"APTMS": APTMS_HX, "FTMS": FTMS_HX}
 HX_MODELS = ("transient_osf", "original_lumped")
-#: How each exchanger's streams are driven (components/thermal/systems_power.py PumpingPower): cooling
-#: air dumped overboard (fans make up what ram or fan pressure does not give), liquid loops
+#: How each exchanger's streams are driven (PumpingPower, components/thermal/systems_power.py):
+#: cooling air dumped overboard (fans make up what ram or fan pressure does not give), liquid loops
 #: pumped, the air cycle's bleed air driven by the HPC (its pressure drop is in the cycle).
 PUMPING = {"1": ("overboard", "pump"), "2": ("overboard", "none"), "3": ("overboard", "none"),
            "4": ("pump", "pump"), "5": ("overboard", "pump"), "6": ("pump", "pump")}
@@ -143,8 +151,10 @@ class ThermalSystem:
             raise UserInputError(f"{where}thermal.parameters: {exc}") from None
         n_eng = case.data["engine"]["n_engines"]
         if self.params.aptms.n_engines != n_eng:
-            raise UserInputError(f"{where}thermal.parameters.aptms.n_engines = "
-                                 f"{self.params.aptms.n_engines} must equal engine.n_engines = {n_eng}")
+            raise UserInputError(
+                f"{where}thermal.parameters.aptms.n_engines = "
+                f"{self.params.aptms.n_engines} must equal engine.n_engines = {n_eng}"
+            )
         self.fluids = {i: points[i].fluids for i in HX_IDS}
         default = case.data["hx"]["model"]
         self.models = {}
@@ -253,7 +263,9 @@ class ThermalSystem:
                 T = prob.get_val(f"traj.{seg.name}.timeseries.hx{i}_T_out", units="K")
                 for x, name in enumerate(self.fluids[i]):
                     get_fluid(name).check_range(
-                        T[:, x], what=f"HX {i} {('cold', 'hot')[x]} outlet temperature in {seg.name}")
+                        T[:, x],
+                        what=f"HX {i} {('cold', 'hot')[x]} outlet temperature in {seg.name}",
+                    )
 
     def path_limits(self):
         """Limits usable as path constraints: ``{ODE output: (lower, upper, units)}``."""
@@ -313,9 +325,11 @@ class ThermalSystem:
         if self.ram:
             ode.connect("T_ram", "T_cooling_air")
             ode.connect("P_ram", "P_cooling_air")
-            ode.add_subsystem("systems_drag", SystemsDrag(num_nodes=nn, ram_flows=("W_cooling_air",),
-                                                          forces=("F_ram_drag",)),
-                              promotes=["*"])
+            ode.add_subsystem(
+                "systems_drag",
+                SystemsDrag(num_nodes=nn, ram_flows=("W_cooling_air",), forces=("F_ram_drag",)),
+                promotes=["*"],
+            )
         else:
             ode.connect("T_fan_exit", "T_cooling_air")
             ode.connect("P_fan_exit", "P_cooling_air")

@@ -4,12 +4,19 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from t2t_mdao.components.vehicle.air_vehicle import (AirVehicle, DragExergyDestruction, FlightCondition,
-                                             LiftCoefficient, ThrustRequired, smooth_cap,
-                                             smooth_floor)
 from t2t_mdao.components.constants import G0
+from t2t_mdao.components.vehicle.air_vehicle import (
+    AirVehicle,
+    DragExergyDestruction,
+    FlightCondition,
+    LiftCoefficient,
+    ThrustRequired,
+    smooth_cap,
+    smooth_floor,
+)
 from t2t_mdao.data import data_path
 from t2t_mdao.drag_polar import CL_GRID, MACH_GRID, generic_polar, read_polar_csv
+
 from helpers import component_problem as _problem
 
 NN = 6

@@ -4,20 +4,36 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from thermal_standins import closed_loop
-from t2t_mdao.components.thermal.air_cycle import (CompressorMap, IPPCombustor, ShaftDynamics,
-                                           Turbomachine)
-from t2t_mdao.components.thermal.aptms import (APTMS_ENTROPY_SOURCES, AptmsFlows, AptmsPressures,
-                                       aptms_initial_guess, aptms_path_constraints,
-                                       aptms_state_info)
-from t2t_mdao.components.thermal.elements import (AeroHeating, AirCooledMass, HeatLoad,
-                                                    HxPort, LiquidReservoir, RamAir,
-                                                    StreamMixer)
-from t2t_mdao.components.thermal.equilibrium import solve_equilibrium
-from t2t_mdao.components.thermal.parameters import AptmsParameters
 from t2t_mdao.components.constants import LHV_JP8
 from t2t_mdao.components.properties.media import get_medium
+from t2t_mdao.components.thermal.air_cycle import (
+    CompressorMap,
+    IPPCombustor,
+    ShaftDynamics,
+    Turbomachine,
+)
+from t2t_mdao.components.thermal.aptms import (
+    APTMS_ENTROPY_SOURCES,
+    AptmsFlows,
+    AptmsPressures,
+    aptms_initial_guess,
+    aptms_path_constraints,
+    aptms_state_info,
+)
+from t2t_mdao.components.thermal.elements import (
+    AeroHeating,
+    AirCooledMass,
+    HeatLoad,
+    HxPort,
+    LiquidReservoir,
+    RamAir,
+    StreamMixer,
+)
+from t2t_mdao.components.thermal.equilibrium import solve_equilibrium
+from t2t_mdao.components.thermal.parameters import AptmsParameters
+
 from helpers import component_problem as _problem
+from thermal_standins import closed_loop
 
 NN = 4
 # complex step is exact to round-off; 1e-8 allows the Newton inversions inside (converged
@@ -72,9 +88,13 @@ def test_turbine_pressure_ratio_floor_is_smooth():
 
 
 def test_ipp_combustor_first_and_second_law():
-    vals = dict(mdot_air=np.array([1.6, 1.6, 1.0, 2.0]), T_in=np.array([357.0, 434.0, 400.0, 300.0]),
-                P_in=np.array([1.1e5, 3.6e5, 2e5, 1.5e5]), mdot_fuel=np.array([0.0, 0.02, 0.035, 0.06]),
-                T0=np.array([218.8, 288.15, 250.0, 288.0]))
+    vals = dict(
+        mdot_air=np.array([1.6, 1.6, 1.0, 2.0]),
+        T_in=np.array([357.0, 434.0, 400.0, 300.0]),
+        P_in=np.array([1.1e5, 3.6e5, 2e5, 1.5e5]),
+        mdot_fuel=np.array([0.0, 0.02, 0.035, 0.06]),
+        T0=np.array([218.8, 288.15, 250.0, 288.0]),
+    )
     prob = _problem(IPPCombustor(num_nodes=NN, eta_burner=0.99, dP_frac=0.05), **vals)
     Wg = vals["mdot_air"] + vals["mdot_fuel"]
     lhs = vals["mdot_air"] * AIR.h(vals["T_in"])[0] + vals["mdot_fuel"] * 0.99 * LHV_JP8
@@ -132,10 +152,15 @@ def test_generic_thermal_components_partials_and_laws():
     assert np.all(prob["Sgen"] >= 0.0)
     _partials_ok(prob)
     # air-cooled mass with an external heat source
-    prob = _problem(AirCooledMass(num_nodes=NN, heat_capacity=3e5, effectiveness=0.9,
-                                  has_external=True),
-                    T=np.array([298.0, 300.0, 290.0, 305.0]), mdot=0.3, T_sup=np.array([240.0, 280.0, 300.0, 250.0]),
-                    Q_load=1.2e4, Q_ext=np.array([-7e3, 0.0, 3e3, 1e4]), T_ext=np.array([244.0, 300.0, 320.0, 330.0]))
+    prob = _problem(
+        AirCooledMass(num_nodes=NN, heat_capacity=3e5, effectiveness=0.9, has_external=True),
+        T=np.array([298.0, 300.0, 290.0, 305.0]),
+        mdot=0.3,
+        T_sup=np.array([240.0, 280.0, 300.0, 250.0]),
+        Q_load=1.2e4,
+        Q_ext=np.array([-7e3, 0.0, 3e3, 1e4]),
+        T_ext=np.array([244.0, 300.0, 320.0, 330.0]),
+    )
     net = 1.2e4 + prob["Q_ext"] - 0.3 * (AIR.h(prob["T_exit"])[0] - AIR.h(prob["T_sup"])[0])
     assert_near_equal(3e5 * prob["T_rate"], net, 1e-12)
     assert np.all(prob["Sgen"] > 0.0)

@@ -83,7 +83,9 @@ def test_impossible_duty(tmp_path, capsys):
 
 
 def test_non_positive_flow(tmp_path, capsys):
-    case = _case_with(tmp_path, {2: "2,Air-Air HX,APTMS,air,274.36,-4.1228,air,354.19,0.7696,40900"})
+    case = _case_with(
+        tmp_path, {2: "2,Air-Air HX,APTMS,air,274.36,-4.1228,air,354.19,0.7696,40900"}
+    )
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--case", str(case), "--out", str(out)], capsys)
     _assert_user_error(rc, err, "hx 2", "mdot_cold_kg_s = -4.1228", "allowed mdot_cold_kg_s > 0",
@@ -94,8 +96,9 @@ def test_geometry_outside_bounds(tmp_path, capsys):
     case = _case_with(tmp_path, bounds_rows={1: "s,mm,0.83,2.08,3.0,0.83,2.08,0.83,1.0"})
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--case", str(case), "--out", str(out)], capsys)
-    _assert_user_error(rc, err, "variable s", "local_start = 3", "allowed 0.83 <= local_start <= 2.08",
-                       out_dir=out)
+    _assert_user_error(
+        rc, err, "variable s", "local_start = 3", "allowed 0.83 <= local_start <= 2.08", out_dir=out
+    )
 
 
 def test_temperature_outside_property_range(tmp_path, capsys):
@@ -106,15 +109,27 @@ def test_temperature_outside_property_range(tmp_path, capsys):
                        out_dir=out)
 
 
-@pytest.mark.parametrize("text,fragments", [
-    ("[hx_sizing\neta_0 = 0.8\n", ["malformed TOML"]),
-    ("[hx_sizing]\neta_0 = 1.5\n", ["hx_sizing.eta_0 = 1.5", "allowed 0 < eta_0 <= 1"]),
-    ("[hx_sizing]\nfin_efficiency = 'magic'\n", ["hx_sizing.fin_efficiency", "allowed: 'fixed', 'variable'"]),
-    ("[hx_sizing]\nbogus = 1\n", ["hx_sizing.bogus is not a known field"]),
-    ("[hx_sizing.global]\nsamples = 'many'\n", ["hx_sizing.global.samples", "wrong type"]),
-    ("[hx_sizing]\ndesign_points = 'nope.csv'\n", ["hx_sizing.design_points = 'nope.csv'", "does not exist"]),
-    ("[hx_sizing]\npressure_Pa = { '2' = [1.0, 2.0] }\n", ["hx_sizing.pressure_Pa.2[0] = 1.0", "out of range"]),
-])
+@pytest.mark.parametrize(
+    "text,fragments",
+    [
+        ("[hx_sizing\neta_0 = 0.8\n", ["malformed TOML"]),
+        ("[hx_sizing]\neta_0 = 1.5\n", ["hx_sizing.eta_0 = 1.5", "allowed 0 < eta_0 <= 1"]),
+        (
+            "[hx_sizing]\nfin_efficiency = 'magic'\n",
+            ["hx_sizing.fin_efficiency", "allowed: 'fixed', 'variable'"],
+        ),
+        ("[hx_sizing]\nbogus = 1\n", ["hx_sizing.bogus is not a known field"]),
+        ("[hx_sizing.global]\nsamples = 'many'\n", ["hx_sizing.global.samples", "wrong type"]),
+        (
+            "[hx_sizing]\ndesign_points = 'nope.csv'\n",
+            ["hx_sizing.design_points = 'nope.csv'", "does not exist"],
+        ),
+        (
+            "[hx_sizing]\npressure_Pa = { '2' = [1.0, 2.0] }\n",
+            ["hx_sizing.pressure_Pa.2[0] = 1.0", "out of range"],
+        ),
+    ],
+)
 def test_malformed_case_file(tmp_path, capsys, text, fragments):
     case = tmp_path / "bad.toml"
     case.write_text(text)

@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
+from t2t_mdao.components.smooth import smooth_clip, smooth_max, smooth_step, softplus
 from t2t_mdao.components.thermal.controllers import PIController, SetPoints, SmoothSaturation
 from t2t_mdao.components.thermal.parameters import PIParams
-from t2t_mdao.components.smooth import smooth_clip, smooth_max, smooth_step, softplus
+
 from helpers import component_problem as _problem
 
 # complex step is exact to round-off: partials agree to ~1e-12 relative; 1e-9 leaves margin

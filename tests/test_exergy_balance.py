@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from helpers import component_problem
 from t2t_mdao.components.constants import G0, T_STD
-from t2t_mdao.components.exergy.balance import (SubsystemExergyDestruction,
-                                                VehicleExergyBalance)
+from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction, VehicleExergyBalance
 from t2t_mdao.components.mission_aggregates import MissionIntegral, segment_weights
 from t2t_mdao.mission import phase_grids
 from t2t_mdao.mission_case import load_mission_case
+
+from helpers import component_problem
 
 NN = 5
 FLIGHT = dict(fuel_flow_engines=np.linspace(1.0, 3.0, NN), fuel_flow_ipp=np.linspace(0.0, 0.02, NN),
@@ -29,8 +29,9 @@ FLIGHT = dict(fuel_flow_engines=np.linspace(1.0, 3.0, NN), fuel_flow_ipp=np.lins
 @pytest.mark.parametrize("dead_state", ["local", "fixed"])
 def test_vehicle_balance_closes_and_partials(acceleration_term, dead_state):
     T0 = FLIGHT["T_amb"] if dead_state == "local" else T_STD
-    prob = component_problem(VehicleExergyBalance(num_nodes=NN, acceleration_term=acceleration_term),
-                             T0=T0, **FLIGHT)
+    prob = component_problem(
+        VehicleExergyBalance(num_nodes=NN, acceleration_term=acceleration_term), T0=T0, **FLIGHT
+    )
     m, V, mf = FLIGHT["mass"], FLIGHT["V"], FLIGHT["fuel_flow_engines"] + FLIGHT["fuel_flow_ipp"]
     power = m * G0 * FLIGHT["h_rate"] + (m * V * FLIGHT["V_rate"] if acceleration_term else 0.0)
     assert_near_equal(prob["P_mech"], power, 1e-14)

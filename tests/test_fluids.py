@@ -10,7 +10,12 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from t2t_mdao.components.properties.fluids import FLUIDS, FluidProperties, PropertyRangeError, get_fluid
+from t2t_mdao.components.properties.fluids import (
+    FLUIDS,
+    FluidProperties,
+    PropertyRangeError,
+    get_fluid,
+)
 
 CP = pytest.importorskip("CoolProp.CoolProp")
 

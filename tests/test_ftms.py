@@ -4,14 +4,22 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from thermal_standins import closed_loop
-from t2t_mdao.components.thermal.ftms import (FTMS_ENTROPY_SOURCES, BoostPump, FtmsFlows, FuelTank,
-                                      VaporCycle, ftms_initial_guess, ftms_path_constraints,
-                                      ftms_state_info)
-from t2t_mdao.components.thermal.equilibrium import solve_equilibrium
-from t2t_mdao.components.thermal.parameters import FtmsParameters, VcsParams
 from t2t_mdao.components.properties.media import get_medium
+from t2t_mdao.components.thermal.equilibrium import solve_equilibrium
+from t2t_mdao.components.thermal.ftms import (
+    FTMS_ENTROPY_SOURCES,
+    BoostPump,
+    FtmsFlows,
+    FuelTank,
+    VaporCycle,
+    ftms_initial_guess,
+    ftms_path_constraints,
+    ftms_state_info,
+)
+from t2t_mdao.components.thermal.parameters import FtmsParameters, VcsParams
+
 from helpers import component_problem as _problem
+from thermal_standins import closed_loop
 
 NN = 4
 # complex step is exact to round-off; 1e-8 covers the Newton inversions (~1e-13 relative)
@@ -44,8 +52,13 @@ def test_tank_pump_flows_partials_and_laws():
     assert np.all(prob["Sgen"] > 0.0)
     _partials_ok(prob)
     p = FtmsParameters()
-    prob = _problem(FtmsFlows(num_nodes=NN, params=p), W_fuel_engines=np.array([1.0, 2.0, 3.0, 4.0]),
-                    W_fuel_ipp=0.035, u_hx5=np.array([0.05, 0.5, 1.0, 0.3]), V=236.0)
+    prob = _problem(
+        FtmsFlows(num_nodes=NN, params=p),
+        W_fuel_engines=np.array([1.0, 2.0, 3.0, 4.0]),
+        W_fuel_ipp=0.035,
+        u_hx5=np.array([0.05, 0.5, 1.0, 0.3]),
+        V=236.0,
+    )
     assert_near_equal(prob["W_burn"] + prob["W_recirc"], prob["W_pump"], 1e-14)
     assert_near_equal(prob["W_hx6_fuel"] + prob["W_hx6_bypass"], prob["W_pump"], 1e-14)
     assert_near_equal(prob["F_ram_drag"], prob["W_ram_air"] * 236.0, 1e-14)
@@ -54,14 +67,19 @@ def test_tank_pump_flows_partials_and_laws():
 
 def test_vapor_cycle_first_and_second_law():
     vp = VcsParams()
-    vals = dict(mdot_fuel=np.array([12.0, 12.0, 2.0, 10.0]), T_fuel_in=np.array([330.0, 320.0, 325.0, 300.0]),
-                u=np.array([0.0, 0.3, 1.0, 0.7]), T_air_in=np.array([348.0, 286.0, 300.0, 250.0]))
+    vals = dict(
+        mdot_fuel=np.array([12.0, 12.0, 2.0, 10.0]),
+        T_fuel_in=np.array([330.0, 320.0, 325.0, 300.0]),
+        u=np.array([0.0, 0.3, 1.0, 0.7]),
+        T_air_in=np.array([348.0, 286.0, 300.0, 250.0]),
+    )
     prob = _problem(VaporCycle(num_nodes=NN, params=vp), **vals)
     Q, P = prob["Q_evap"], prob["P_elec"]
     assert_near_equal(Q, vals["u"] * vp.Q_max, 1e-15)
     # first law of both streams
-    assert_near_equal(vals["mdot_fuel"] * (JP8.h(vals["T_fuel_in"])[0] - JP8.h(prob["T_fuel_out"])[0]),
-                      Q, 1e-9)
+    assert_near_equal(
+        vals["mdot_fuel"] * (JP8.h(vals["T_fuel_in"])[0] - JP8.h(prob["T_fuel_out"])[0]), Q, 1e-9
+    )
     qa = prob["mdot_air"] * (AIR.h(prob["T_air_out"])[0] - AIR.h(vals["T_air_in"])[0])
     assert np.max(np.abs(qa - (Q + P))) < 1e-9 * vp.Q_max
     # COP below Carnot between the streams; Sgen >= 0 (zero when idle)
@@ -139,7 +157,9 @@ def test_steady_states(equilibria):
         st = ftms_state_info()
         names = [n for n in st if st[n]["equilibrium"]]
         for n in names:
-            assert abs(_v(prob, st[n]["rate_source"])[0]) * st[n]["tau_s"] < 1e-8 * st[n]["defect_ref"]
+            assert (
+                abs(_v(prob, st[n]["rate_source"])[0]) * st[n]["tau_s"] < 1e-8 * st[n]["defect_ref"]
+            )
         J = prob.compute_totals(of=[st[n]["rate_source"] for n in names], wrt=names,
                                 return_format="array")
         ev = np.linalg.eigvals(J)

@@ -51,4 +51,6 @@ def test_component(model):
         assert_near_equal(prob["H_star"], LHV_JP8 * np.ones(4), 1e-15)
     else:
         assert np.all(np.abs(prob["H_star_over_LHV"] - 1.0) < 0.04)
-        assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-9, rtol=1e-9)
+        assert_check_partials(
+            prob.check_partials(method="cs", out_stream=None), atol=1e-9, rtol=1e-9
+        )

@@ -5,8 +5,8 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from t2t_mdao.components.hx.osf_correlations import ManglikBerglesFactors, manglik_bergles
 from t2t_mdao.components.hx.geometry import PlateFinGeometry
+from t2t_mdao.components.hx.osf_correlations import ManglikBerglesFactors, manglik_bergles
 
 
 def _published_f_j(Re, a, d, g):

@@ -7,9 +7,9 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from scipy.integrate import solve_ivp
 
 from t2t_mdao.components.constants import MATERIALS, SIDES
-from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.hx.lumped import LumpedHX, lumped_hx_states, lumped_hx_steady_state
 from t2t_mdao.components.hx.transient import STATIC_INPUTS, TransientOSFHX
+from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.data import read_design_points
 
 POINTS = read_design_points()

@@ -5,9 +5,15 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from t2t_mdao.components.hx.sizing import (CoreMassAndArea, DesignPointNtu, FlowAreaSizing,
-                                           HXSizing, InfeasibleDutyError, counterflow_ntu)
 from t2t_mdao.components.hx.osf_correlations import manglik_bergles
+from t2t_mdao.components.hx.sizing import (
+    CoreMassAndArea,
+    DesignPointNtu,
+    FlowAreaSizing,
+    HXSizing,
+    InfeasibleDutyError,
+    counterflow_ntu,
+)
 from t2t_mdao.data import read_design_points
 
 

@@ -8,6 +8,7 @@ import pytest
 
 from t2t_mdao import size_hx
 from t2t_mdao.hx_sizing import load_sizing_case, run_global, run_local
+
 from helpers import shipped_global_designs
 
 POINTS, BOUNDS, SETTINGS = load_sizing_case()
@@ -39,8 +40,10 @@ def study(tmp_path_factory):
         dp = POINTS[hx_id]
         results[hx_id] = {
             "local": run_local(dp, BOUNDS, SETTINGS, out / f"l{hx_id}.sql"),
-            "global": {seed: run_global(dp, BOUNDS, SETTINGS, out / f"g{hx_id}_{seed}.sql", seed=seed)
-                       for seed in (0, 1, 2)},
+            "global": {
+                seed: run_global(dp, BOUNDS, SETTINGS, out / f"g{hx_id}_{seed}.sql", seed=seed)
+                for seed in (0, 1, 2)
+            },
         }
     return out, results
 

@@ -7,18 +7,32 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from scipy.integrate import solve_ivp
 
 from t2t_mdao.components.constants import MATERIALS, P_STD, SIDES
+from t2t_mdao.components.hx.film_correlations import (
+    film_coefficient,
+    gnielinski_nusselt,
+    laminar_nusselt_rectangular,
+    manglik_bergles_nusselt,
+)
+from t2t_mdao.components.hx.thermo import (
+    cp_polynomial,
+    cp_polynomials,
+    cp_value,
+    enthalpy_change,
+    mixing_entropy,
+    x_minus_log1p,
+)
+from t2t_mdao.components.hx.transient import (
+    STATIC_INPUTS,
+    TransientOSFHX,
+    ZeroRates,
+    default_dynamic,
+    transient_hx_states,
+    transient_hx_steady_state,
+)
 from t2t_mdao.components.properties.fluids import Fluid, PropertyRangeError, get_fluid
-from t2t_mdao.components.hx.film_correlations import (film_coefficient,
-                                                            gnielinski_nusselt,
-                                                            laminar_nusselt_rectangular,
-                                                            manglik_bergles_nusselt)
-from t2t_mdao.components.hx.thermo import (cp_polynomial, cp_polynomials, cp_value,
-                                           enthalpy_change, mixing_entropy, x_minus_log1p)
-from t2t_mdao.components.hx.transient import (STATIC_INPUTS, TransientOSFHX, ZeroRates,
-                                              default_dynamic, transient_hx_states,
-                                              transient_hx_steady_state)
 from t2t_mdao.data import read_design_points
 from t2t_mdao.hx_transient_study import hx_time_constants
+
 from helpers import shipped_global_geometry
 
 POINTS = read_design_points()
@@ -267,7 +281,9 @@ def test_side_by_side_polynomials_equal_each_fluids_own():
         b = cp_polynomial(name)
         for got, ref in zip((cp[:, x], dcp[:, x]), cp_value(b, T[:, x])):
             assert np.array_equal(got, ref), name
-        for got, ref in zip((dh[:, x], cpa[:, x], mcpb[:, x]), enthalpy_change(b, T[:, x], Tb[:, x])):
+        for got, ref in zip(
+            (dh[:, x], cpa[:, x], mcpb[:, x]), enthalpy_change(b, T[:, x], Tb[:, x])
+        ):
             assert np.array_equal(got, ref), name
 
 

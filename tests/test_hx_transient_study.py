@@ -11,6 +11,7 @@ from t2t_mdao.components.hx.transient import transient_hx_steady_state
 from t2t_mdao.data import read_design_points
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.hx_transient_study import SmoothRampInputs, run_single_hx_study
+
 from helpers import shipped_global_geometry
 
 POINTS = read_design_points()

@@ -40,7 +40,9 @@ def _solved(overrides=None, segments=0):
 
 
 def _fuel(prob, case):
-    return prob.get_val(f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine", units="kg")[-1, 0]
+    return prob.get_val(f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine", units="kg")[
+        -1, 0
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -174,8 +176,17 @@ def test_exergy_destruction_of_the_propulsion_and_the_airframe(mission):
     # original's preliminary analysis: PS ~48 %, AVS ~18 %, the rest wake); the balance's
     # parts add up to the mission integrals (round-off)
     prob, case = mission
-    x = {k: prob.get_val(f"exergy.{k}", units="GJ")[0]
-         for k in ("X_fuel", "W_mech", "X_des_total", "X_des_PS", "X_des_AVS", "X_des_wake_unmodelled")}
+    x = {
+        k: prob.get_val(f"exergy.{k}", units="GJ")[0]
+        for k in (
+            "X_fuel",
+            "W_mech",
+            "X_des_total",
+            "X_des_PS",
+            "X_des_AVS",
+            "X_des_wake_unmodelled",
+        )
+    }
     assert abs(x["X_fuel"] - x["W_mech"] - x["X_des_total"]) < 1e-9 * x["X_fuel"]
     assert abs(x["X_des_total"] - x["X_des_PS"] - x["X_des_AVS"] - x["X_des_wake_unmodelled"]) \
         < 1e-9 * x["X_fuel"]

@@ -4,11 +4,12 @@ import numpy as np
 import openmdao.api as om
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from helpers import component_problem
 from t2t_mdao.components.electrical.power_balance import ElectricalPowerBalance
 from t2t_mdao.components.vehicle.fuel_consumption import FuelConsumption
 from t2t_mdao.components.vehicle.segment_profile import SegmentProfile
 from t2t_mdao.mission import DeadState
+
+from helpers import component_problem
 
 NN = 5
 
@@ -110,8 +111,8 @@ def test_cooling_air_fan():
 
 
 def test_bleed_conditioning():
-    from t2t_mdao.components.thermal.bleed import BleedConditioning
     from t2t_mdao.components.properties.fluids import FLUIDS
+    from t2t_mdao.components.thermal.bleed import BleedConditioning
 
     # HPC exit at 30 bar / 780 K (low altitude) and 8 bar / 520 K: regulated to the limits
     prob = _run(BleedConditioning(num_nodes=2, T_max=450.0, P_max=3.5e5),

@@ -11,17 +11,23 @@ import json
 import numpy as np
 import openmdao.api as om
 import pytest
+from test_thermal_mission import short_case_data
 
 from t2t_mdao.cli import main
 from t2t_mdao.data import cases_dir
+from t2t_mdao.drivers import BackOffScipyDriver, pyoptsparse_optimizer
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.mission_case import load_mission_case
-from t2t_mdao.drivers import BackOffScipyDriver, pyoptsparse_optimizer
-from t2t_mdao.optimize import (DEFAULT_BOUNDS, build_optimization_problem, make_driver,
-                               optimize_case, optimize_settings, solve_final_design)
+from t2t_mdao.optimize import (
+    DEFAULT_BOUNDS,
+    build_optimization_problem,
+    make_driver,
+    optimize_case,
+    optimize_settings,
+    solve_final_design,
+)
 from t2t_mdao.problems import initialize_mission
 from t2t_mdao.thermal import HX_IDS
-from test_thermal_mission import short_case_data
 
 
 class FlakyParaboloid(om.ExplicitComponent):

@@ -28,7 +28,9 @@ def _model():
     inner = a.add_subsystem("b2", om.Group())
     inner.add_subsystem("c", _Pair())
     prob.model.add_subsystem("e", om.ExecComp("w = 2*v", v={"units": "m"}, w={"units": "m"}))
-    prob.model.add_subsystem("bal", om.BalanceComp("u", lhs_name="l", rhs_val=3.0, units="m", eq_units="m"))
+    prob.model.add_subsystem(
+        "bal", om.BalanceComp("u", lhs_name="l", rhs_val=3.0, units="m", eq_units="m")
+    )
     prob.model.connect("a.b.z", "a.bc.x")
     prob.model.connect("a.bc.z", "e.v")
     prob.model.connect("e.w", "bal.l")

@@ -159,8 +159,7 @@ def _nested(x0, a0, predictor, power=1):
     inner.nonlinear_solver.linesearch = om.ArmijoGoldsteinLS(maxiter=40, iprint=-1)
     inner.linear_solver = om.DirectSolver()
     prob.model.add_subsystem("outer", om.ExecComp("r = x - 2.0"), promotes=["*"])
-    balance = prob.model.add_subsystem("balance", om.BalanceComp("a", val=a0, rhs_val=0.0),
-                                       promotes=["a"])
+    prob.model.add_subsystem("balance", om.BalanceComp("a", val=a0, rhs_val=0.0), promotes=["a"])
     prob.model.connect("r", "balance.lhs:a")
     log = SolveLog()
     newton = PhaseNewton(log=log, predictor=predictor, solve_subsystems=True, maxiter=30,
@@ -231,5 +230,53 @@ def test_solve_log_counts_what_happened_since_a_mark():
     log.add("seg02", 5, 1e-3, 1.0, False)
     log.backoffs += 2
     assert log.since(mark) == {"newton_iterations": 7, "line_search_backoffs": 2,
-                               "predictor_fallbacks": 0, "converged": False}
+                               "predictor_fallbacks": 0, "round_off_stops": 0,
+                               "converged": False}
     assert log.since(log.mark())["newton_iterations"] == 0
+
+
+class NoisyLinear(om.ImplicitComponent):
+    """``x - 2 + e_k = 0``, ``e_k = (-1)^k 1e-9 (1.5 + 0.5 sin k)`` at the k-th evaluation:
+    after a Newton step (which removes ``e_(k-1)``) the residual is ``e_k - e_(k-1)``, between
+    2e-9 and 4e-9 in size: a round-off floor, as a phase whose arithmetic cannot give less."""
+
+    def setup(self):
+        self.add_output("x", 10.0)
+        self.declare_partials("x", "x", val=1.0)
+        self.evaluations = 0
+
+    def apply_nonlinear(self, inputs, outputs, residuals):
+        self.evaluations += 1
+        k = self.evaluations
+        residuals["x"] = outputs["x"] - 2.0 + (-1.0) ** k * 1e-9 * (1.5 + 0.5 * np.sin(k))
+
+
+def _noisy(floor_atol):
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("c", NoisyLinear(), promotes=["*"])
+    log = SolveLog()
+    newton = PhaseNewton(log=log, floor_atol=floor_atol, solve_subsystems=False, maxiter=40,
+                         atol=1e-10, rtol=1e-16, stall_limit=5, iprint=-1,
+                         err_on_non_converge=True)
+    newton.linesearch = ErrorBackoffLS(maxiter=5, iprint=-1)
+    prob.model.nonlinear_solver = newton
+    prob.model.linear_solver = om.DirectSolver()
+    prob.setup()
+    return prob, log
+
+
+def test_a_stall_at_the_round_off_floor_is_converged():
+    # the residual cannot fall below 2e-9 (atol 1e-10): Newton reaches x = 2 in one step,
+    # then stalls there; accepted after stall_limit iterations instead of failing at maxiter
+    prob, log = _noisy(1e-8)
+    prob.run_model()
+    (phase, iterations, residual, seconds, converged), = log.records
+    assert converged and log.floor_stops == 1 and iterations <= 1 + 5 + 1
+    assert_near_equal(prob.get_val("x"), 2.0, 1e-8)
+    assert log.summary()["round_off_stops"] == 1
+    # without the floor, or with a floor below the residual's, the solve fails as before
+    for floor in (None, 1e-10):
+        prob, log = _noisy(floor)
+        with pytest.raises(om.AnalysisError):
+            prob.run_model()
+        assert log.floor_stops == 0 and not log.records[0][4]

@@ -17,6 +17,8 @@ import json
 
 import numpy as np
 import pytest
+from test_aptms import _balances as aptms_balances
+from test_ftms import _balances as ftms_balances
 
 from t2t_mdao.casefile import read_toml
 from t2t_mdao.data import cases_dir
@@ -24,8 +26,6 @@ from t2t_mdao.mission_case import load_mission_case
 from t2t_mdao.problems import build_mission_problem, initialize_mission, simulate_bdf
 from t2t_mdao.run import run_case
 from t2t_mdao.thermal import HX_IDS
-from test_aptms import _balances as aptms_balances
-from test_ftms import _balances as ftms_balances
 
 SHORT_SEGMENTS = 2
 
@@ -159,7 +159,10 @@ def test_exchanger_entropy_generation_equals_its_flow_entropy_change(short_missi
             flow = 0.0
             for x, name in enumerate(prob.thermal.fluids[i]):
                 f = get_fluid(name)
-                ds = f.entropy(T_out[:, x], P_in[:, x] - dP[:, x])[0] - f.entropy(T_in[:, x], P_in[:, x])[0]
+                ds = (
+                    f.entropy(T_out[:, x], P_in[:, x] - dP[:, x])[0]
+                    - f.entropy(T_in[:, x], P_in[:, x])[0]
+                )
                 if not f.is_gas:
                     ds = ds + dP[:, x] / (f.rho(0.5 * (T_in[:, x] + T_out[:, x]))[0]
                                           * 0.5 * (T_in[:, x] + T_out[:, x]))

@@ -7,8 +7,8 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials
 
-from t2t_mdao.components.propulsion import turbofan as tf
 from t2t_mdao.components.properties.fluids import JP8, Air
+from t2t_mdao.components.propulsion import turbofan as tf
 
 P = tf.DEFAULT_PARAMETERS
 DZ = tf.design_turbofan()

@@ -11,7 +11,6 @@ import openmdao.api as om
 
 from t2t_mdao.components.properties.media import get_medium
 
-
 #: HX design points (T2T-SPEC 6): media (cold, hot), T_cold, mdot_cold, T_hot, mdot_hot, Q.
 DESIGN = {
     "hx1": (("air", "pao"), 284.45, 5.1021, 321.56, 1.8144, 122260.0),
@@ -145,8 +144,18 @@ def flight_condition(name):
     P_cooling_air = 1.6 * Pt
     T_hpc = T_cooling_air * (1 + (1.95 ** (1 / 3.5) - 1) / 0.85)
     P_hpc = 1.95 * P_cooling_air
-    return {"T_amb": Ta, "P_amb": Pa, "rho": rho, "V": a * M, "mach": M, "T0": Ta,
-            "T_cooling_air": T_cooling_air, "P_cooling_air": P_cooling_air, "T_hpc": T_hpc, "P_hpc": P_hpc}
+    return {
+        "T_amb": Ta,
+        "P_amb": Pa,
+        "rho": rho,
+        "V": a * M,
+        "mach": M,
+        "T0": Ta,
+        "T_cooling_air": T_cooling_air,
+        "P_cooling_air": P_cooling_air,
+        "T_hpc": T_hpc,
+        "P_hpc": P_hpc,
+    }
 
 
 #: Loads of the tests (W), consistent with the duty tables of cases/data.
@@ -179,11 +188,39 @@ def closed_loop(kind, nn, cond, params=None, time=2000.0, T_tank=300.0, m_fuel=2
     newton(m)
     prob.setup(force_alloc_complex=True)
     fc = flight_condition(cond)
-    groups = {"aptms": ("T_amb", "P_amb", "rho", "V", "T0", "T_cooling_air", "P_cooling_air", "T_hpc", "P_hpc",
-                        "Q_LCA", "Q_ACA", "Q_cockpit", "time"),
-              "ftms": ("T_amb", "P_amb", "mach", "V", "T_cooling_air", "Q_PTMSC", "Q_bearing",
-                       "Q_actuator", "Q_generator", "Q_FADEC", "W_fuel_engines", "W_fuel_ipp",
-                       "T_tank", "m_fuel")}[kind]
+    groups = {
+        "aptms": (
+            "T_amb",
+            "P_amb",
+            "rho",
+            "V",
+            "T0",
+            "T_cooling_air",
+            "P_cooling_air",
+            "T_hpc",
+            "P_hpc",
+            "Q_LCA",
+            "Q_ACA",
+            "Q_cockpit",
+            "time",
+        ),
+        "ftms": (
+            "T_amb",
+            "P_amb",
+            "mach",
+            "V",
+            "T_cooling_air",
+            "Q_PTMSC",
+            "Q_bearing",
+            "Q_actuator",
+            "Q_generator",
+            "Q_FADEC",
+            "W_fuel_engines",
+            "W_fuel_ipp",
+            "T_tank",
+            "m_fuel",
+        ),
+    }[kind]
     vals = {**fc, **LOADS[cond], "time": time, "T_tank": T_tank, "m_fuel": m_fuel}
     for k in groups:
         prob.set_val(k, vals[k] * np.ones(nn))

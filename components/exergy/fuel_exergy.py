@@ -141,7 +141,9 @@ class FuelExergy(om.ExplicitComponent):
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
         self.options.declare("model", default="lhv", values=FUEL_EXERGY_MODELS,
                              desc="fuel exergy: LHV or surrogate Gibbs energy")
-        self.options.declare("surrogate", default=None, desc="SurrogateFuel of the 'surrogate' model")
+        self.options.declare(
+            "surrogate", default=None, desc="SurrogateFuel of the 'surrogate' model"
+        )
         self.options.declare("LHV", default=LHV_JP8, types=float, desc="lower heating value, J/kg")
 
     def setup(self):

@@ -36,8 +36,8 @@ Correlations
 
 import numpy as np
 
-from t2t_mdao.components.hx.thermo import resolve_fluid
 from t2t_mdao.components.hx.osf_correlations import MB_J, blended_power_law
+from t2t_mdao.components.hx.thermo import resolve_fluid
 
 CORRELATIONS = ("manglik_bergles", "gnielinski")
 LOG_VARS = ("Re", "Pr", "alpha", "delta", "gamma", "Dh_L")

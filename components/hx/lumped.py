@@ -48,8 +48,13 @@ import openmdao.api as om
 from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import dittus_boelter_nusselt, side_properties
 from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
-from t2t_mdao.components.hx.thermo import (cp_polynomial, enthalpy_change, mixing_entropy, resolve_fluid,
-                        x_minus_log1p)
+from t2t_mdao.components.hx.thermo import (
+    cp_polynomial,
+    enthalpy_change,
+    mixing_entropy,
+    resolve_fluid,
+    x_minus_log1p,
+)
 from t2t_mdao.components.hx.transient import NODE_INPUTS, STATIC_INPUTS, T_GUESS
 
 #: Dittus-Boelter Prandtl exponents: cold side heated (0.4), hot side cooled (0.3).

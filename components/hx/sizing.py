@@ -27,9 +27,9 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD
-from t2t_mdao.components.properties.fluids import FluidProperties
-from t2t_mdao.components.hx.osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS, PlateFinGeometry
+from t2t_mdao.components.hx.osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
+from t2t_mdao.components.properties.fluids import FluidProperties
 
 #: Sign of the temperature change of each side along the flow: cold heats, hot cools.
 SIDE_SIGN = np.array([1.0, -1.0])
@@ -284,12 +284,17 @@ class FlowAreaSizing(om.ExplicitComponent):
 
     def setup(self):
         self._variable = self.options["fin_efficiency"] == "variable"
-        side_inputs = [("mdot", "kg/s", 1.0, "mass flow"), ("mu", "Pa*s", 1.8e-5, "viscosity at film T"),
-                       ("cp", "J/(kg*K)", 1000.0, "specific heat"),
-                       ("k", "W/(m*K)", 0.026, "thermal conductivity"),
-                       ("D_h", "m", 2e-3, "hydraulic diameter"), ("alpha", None, 0.2, "s/h"),
-                       ("delta", None, 0.1, "t_f/l"), ("gamma", None, 0.2, "t_f/s"),
-                       ("ntu_side", None, 2.0, "required (eta_0 h A)/C")]
+        side_inputs = [
+            ("mdot", "kg/s", 1.0, "mass flow"),
+            ("mu", "Pa*s", 1.8e-5, "viscosity at film T"),
+            ("cp", "J/(kg*K)", 1000.0, "specific heat"),
+            ("k", "W/(m*K)", 0.026, "thermal conductivity"),
+            ("D_h", "m", 2e-3, "hydraulic diameter"),
+            ("alpha", None, 0.2, "s/h"),
+            ("delta", None, 0.1, "t_f/l"),
+            ("gamma", None, 0.2, "t_f/s"),
+            ("ntu_side", None, 2.0, "required (eta_0 h A)/C"),
+        ]
         if self._variable:
             side_inputs += [("b", "m", 5e-3, "plate gap"), ("t_f", "m", 1e-4, "fin thickness"),
                             ("phi_fin", None, 0.7, "fin share of the heat-transfer area")]
@@ -413,7 +418,11 @@ class FlowAreaSizing(om.ExplicitComponent):
         dlnA_direct = {"mdot": 1.0, "D_h": 1.0, "mu": -1.0}
         for name, dxn in dx.items():
             # convert d/d ln(p) into d/dp (phi_fin is not logged)
-            scale = 1.0 if name == "phi_fin" else 1.0 / (inputs["L"][0] if name == "L" else inputs[name])
+            scale = (
+                1.0
+                if name == "phi_fin"
+                else 1.0 / (inputs["L"][0] if name == "L" else inputs[name])
+            )
             dlnh = (dlnj[0] + 1.0) * dxn + dlnh_direct.get(name, 0.0)
             d_eta = {"Re": Re * dxn, "A_c": A_c * (dlnA_direct.get(name, 0.0) - dxn),
                      "h_film": h * dlnh}

@@ -74,10 +74,15 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import CORRELATIONS, film_coefficient, side_properties
-from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
-from t2t_mdao.components.hx.thermo import (cp_polynomials, cp_value, enthalpy_difference,
-                        mixing_entropy, resolve_fluid)
 from t2t_mdao.components.hx.osf_correlations import MB_F, blended_power_law
+from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
+from t2t_mdao.components.hx.thermo import (
+    cp_polynomials,
+    cp_value,
+    enthalpy_difference,
+    mixing_entropy,
+    resolve_fluid,
+)
 from t2t_mdao.components.smooth import softplus
 
 #: Saturation of the cell exponent G/C (see the module docstring).

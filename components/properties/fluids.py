@@ -46,7 +46,7 @@ entropy is the integral of c_p / T.
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import P_STD, R_AIR, R_UNIVERSAL, M_AIR
+from t2t_mdao.components.constants import M_AIR, P_STD, R_AIR, R_UNIVERSAL
 
 T_REF = 298.15  #: Reference temperature of enthalpy and entropy (h = s = 0), K.
 PROPERTY_NAMES = ("rho", "cp", "k", "mu")

@@ -31,7 +31,6 @@ import numpy as np
 from t2t_mdao.components.constants import P_STD, R_AIR
 from t2t_mdao.components.properties.fluids import T_REF, get_fluid
 
-
 _NEWTON_STEPS = 6
 
 

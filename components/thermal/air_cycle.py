@@ -15,8 +15,8 @@ Power is ``mdot |h_2 - h_1|``, entropy generation ``mdot (s_2 - s_1) >= 0``.
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.properties.fluids import T_REF
 from t2t_mdao.components.constants import LHV_JP8
+from t2t_mdao.components.properties.fluids import T_REF
 from t2t_mdao.components.properties.media import get_medium
 from t2t_mdao.components.smooth import smooth_max
 
@@ -227,7 +227,9 @@ class IPPCombustor(om.ExplicitComponent):
         self.add_input("P_in", val=3e5 * np.ones(nn), units="Pa", desc="air inlet pressure")
         self.add_input("mdot_fuel", val=0.03 * np.ones(nn), units="kg/s", desc="fuel flow")
         self.add_input("T0", val=288.15 * np.ones(nn), units="K", desc="dead-state temperature")
-        self.add_output("TIT", val=1200.0 * np.ones(nn), units="K", desc="turbine inlet temperature")
+        self.add_output(
+            "TIT", val=1200.0 * np.ones(nn), units="K", desc="turbine inlet temperature"
+        )
         self.add_output("P_out", val=3e5 * np.ones(nn), units="Pa", desc="exit total pressure")
         self.add_output("mdot_gas", val=np.ones(nn), units="kg/s", desc="hot-gas flow")
         self.add_output("Q_fuel", val=np.zeros(nn), units="W", desc="fuel power (LHV)")

@@ -2,7 +2,7 @@
 
 Architecture (T2T-SPEC 5.1, with the choices below)::
 
-    fan bleed (T_cooling_air, P_cooling_air) --+-- HX1 cold (valve: LCA controller) ------------> overboard
+    fan bleed (T_cooling_air, P_cooling_air) --+-- HX1 cold (valve: LCA controller) ---> overboard
                                +-- HX2 cold (scheduled: hx2_ratio * W_acm) -----> overboard
                                +-- HX3 cold (scheduled: hx3_ratio * W_acm) -----> overboard
     HPC bleed (T_hpc, P_hpc) --+-- W_acm: HX2 hot -> ACM compressor -> HX3 hot -> cooling turbine
@@ -25,7 +25,8 @@ Choices and deviations (documented in the parameters too):
 * The IPP shaft carries a starter-generator/accessory load ``P_ipp_load`` (input): without
   it the cooling turbine and the bleed air's own expansion would drive the compressor and
   the IPP would burn no fuel. In the mission it is the IPP generator's share of the
-  electrical demand (``components/electrical/power_balance.py``), the calibration knob of the IPP fuel.
+  electrical demand (``components/electrical/power_balance.py``), the calibration knob of
+  the IPP fuel.
 * The turbine exhausts to a conditioned-air plenum at ``max(P_amb, P_cabin_min) + dP``
   (smooth max), the IPP power turbine to ``exhaust_pressure_ratio * P_amb``.
 * The VCS is in the FTMS group (it sits on the fuel recirculation line); its condenser fan
@@ -38,11 +39,23 @@ Choices and deviations (documented in the parameters too):
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.thermal.air_cycle import CompressorMap, IPPCombustor, ShaftDynamics, Turbomachine
-from t2t_mdao.components.thermal.controllers import PIController, SetPoints
-from t2t_mdao.components.thermal.elements import AeroHeating, AirCooledMass, HeatLoad, HxPort, LiquidReservoir, StreamMixer
-from t2t_mdao.components.thermal.parameters import AptmsParameters
 from t2t_mdao.components.smooth import smooth_max
+from t2t_mdao.components.thermal.air_cycle import (
+    CompressorMap,
+    IPPCombustor,
+    ShaftDynamics,
+    Turbomachine,
+)
+from t2t_mdao.components.thermal.controllers import PIController, SetPoints
+from t2t_mdao.components.thermal.elements import (
+    AeroHeating,
+    AirCooledMass,
+    HeatLoad,
+    HxPort,
+    LiquidReservoir,
+    StreamMixer,
+)
+from t2t_mdao.components.thermal.parameters import AptmsParameters
 
 
 class AptmsFlows(om.ExplicitComponent):

@@ -54,7 +54,9 @@ class BleedConditioning(om.ExplicitComponent):
     def initialize(self):
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
         self.options.declare("T_max", default=450.0, types=float, desc="precooler outlet limit, K")
-        self.options.declare("P_max", default=3.5e5, types=float, desc="PRSOV regulated pressure, Pa")
+        self.options.declare(
+            "P_max", default=3.5e5, types=float, desc="PRSOV regulated pressure, Pa"
+        )
 
     def setup(self):
         nn = self.options["num_nodes"]
@@ -64,10 +66,12 @@ class BleedConditioning(om.ExplicitComponent):
                                        ("W_bleed", "kg/s", 1.0, "total bleed flow"),
                                        ("T_amb", "K", 288.0, "ambient temperature")):
             self.add_input(name, val=val * np.ones(nn), units=units, desc=desc)
-        for name, units, desc in (("T_bleed", "K", "conditioned bleed temperature"),
-                                  ("P_bleed", "Pa", "conditioned bleed pressure"),
-                                  ("Q_precooler", "W", "precooler heat"),
-                                  ("Sgen_bleed", "W/K", "entropy generation of bleed conditioning")):
+        for name, units, desc in (
+            ("T_bleed", "K", "conditioned bleed temperature"),
+            ("P_bleed", "Pa", "conditioned bleed pressure"),
+            ("Q_precooler", "W", "precooler heat"),
+            ("Sgen_bleed", "W/K", "entropy generation of bleed conditioning"),
+        ):
             self.add_output(name, val=np.ones(nn), units=units, desc=desc)
         self.declare_partials("T_bleed", "T_hpc_exit", rows=ar, cols=ar)
         self.declare_partials("P_bleed", "P_hpc_exit", rows=ar, cols=ar)

@@ -184,7 +184,9 @@ class SetPoints(om.ExplicitComponent):
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
-        self.options.declare("signals", types=dict, desc="{name: (y0, y1, t_step, width, units, desc)}")
+        self.options.declare(
+            "signals", types=dict, desc="{name: (y0, y1, t_step, width, units, desc)}"
+        )
 
     def setup(self):
         nn = self.options["num_nodes"]

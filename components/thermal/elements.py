@@ -545,7 +545,9 @@ class RamAir(om.ExplicitComponent):
         self.add_input("T_amb", val=288.15 * np.ones(nn), units="K", desc="ambient temperature")
         self.add_input("P_amb", val=101325.0 * np.ones(nn), units="Pa", desc="ambient pressure")
         self.add_input("mach", val=0.5 * np.ones(nn), desc="flight Mach number")
-        self.add_output("T_ram", val=300.0 * np.ones(nn), units="K", desc="ram-air total temperature")
+        self.add_output(
+            "T_ram", val=300.0 * np.ones(nn), units="K", desc="ram-air total temperature"
+        )
         self.add_output("P_ram", val=1.1e5 * np.ones(nn), units="Pa", desc="recovered ram pressure")
         self.declare_partials("T_ram", ["T_amb", "mach"], rows=ar, cols=ar)
         self.declare_partials("P_ram", ["P_amb", "mach"], rows=ar, cols=ar)

@@ -31,11 +31,17 @@ Choices and deviations:
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.thermal.controllers import PIController, SetPoints
-from t2t_mdao.components.thermal.elements import HeatLoad, HxPort, LiquidReservoir, RamAir, StreamMixer
-from t2t_mdao.components.thermal.parameters import FtmsParameters
 from t2t_mdao.components.properties.media import get_medium
 from t2t_mdao.components.smooth import smooth_max
+from t2t_mdao.components.thermal.controllers import PIController, SetPoints
+from t2t_mdao.components.thermal.elements import (
+    HeatLoad,
+    HxPort,
+    LiquidReservoir,
+    RamAir,
+    StreamMixer,
+)
+from t2t_mdao.components.thermal.parameters import FtmsParameters
 
 
 def _nodes(comp):
@@ -231,7 +237,9 @@ class VaporCycle(om.ExplicitComponent):
         nn, ar = _nodes(self)
         self._f, self._a = get_medium("jp8"), get_medium("air")
         self.add_input("mdot_fuel", val=12.0 * np.ones(nn), units="kg/s", desc="fuel flow")
-        self.add_input("T_fuel_in", val=310.0 * np.ones(nn), units="K", desc="fuel inlet temperature")
+        self.add_input(
+            "T_fuel_in", val=310.0 * np.ones(nn), units="K", desc="fuel inlet temperature"
+        )
         self.add_input("u", val=np.zeros(nn), desc="cooling command (0..1)")
         self.add_input("T_air_in", val=290.0 * np.ones(nn), units="K",
                        desc="condenser-air inlet temperature")
@@ -594,10 +602,16 @@ class FtmsGroup(om.Group):
             promotes_inputs=[("T", "T_eftms_pao"), ("mdot", "W_eftms_pao"),
                              ("T_in", "T_eftms_return")],
             promotes_outputs=[("T_rate", "T_eftms_pao_rate"), ("Sgen", "Sgen_eftms_reservoir")])
-        defaults = {"T_tank": (288.15, "K"), "T_ftms_pao": (p.pao.T_supply_set + 5.0, "K"),
-                    "T_eftms_pao": (296.0, "K"), "T_cooling_air": (284.0, "K"), "T_amb": (288.15, "K"),
-                    "W_fuel_engines": (1.4, "kg/s"), "W_fuel_ipp": (0.035, "kg/s"),
-                    "V": (200.0, "m/s")}
+        defaults = {
+            "T_tank": (288.15, "K"),
+            "T_ftms_pao": (p.pao.T_supply_set + 5.0, "K"),
+            "T_eftms_pao": (296.0, "K"),
+            "T_cooling_air": (284.0, "K"),
+            "T_amb": (288.15, "K"),
+            "W_fuel_engines": (1.4, "kg/s"),
+            "W_fuel_ipp": (0.035, "kg/s"),
+            "V": (200.0, "m/s"),
+        }
         for name, (val, units) in defaults.items():
             self.set_input_defaults(name, val * np.ones(nn), units=units)
 

@@ -112,7 +112,9 @@ class PumpingPower(om.ExplicitComponent):
                                        ("dP", "Pa", 1e3, "pressure drop"),
                                        ("T_in", "K", 300.0, "inlet temperature"),
                                        ("P_in", "Pa", 1e5, "inlet pressure")):
-            self.add_input(name, val=val * np.ones((nn, 2)), units=units, desc=f"{desc} of each side")
+            self.add_input(
+                name, val=val * np.ones((nn, 2)), units=units, desc=f"{desc} of each side"
+            )
         self._overboard = "overboard" in sides
         if self._overboard:
             self.add_input("P_amb", val=1e5 * np.ones(nn), units="Pa", desc="ambient pressure")
@@ -214,7 +216,9 @@ class CoolingAirFan(om.ExplicitComponent):
 
     def setup(self):
         nn = self.options["num_nodes"]
-        self.add_input("P_port", val=1e5 * np.ones((nn, 2)), units="Pa", desc="source inlet pressures")
+        self.add_input(
+            "P_port", val=1e5 * np.ones((nn, 2)), units="Pa", desc="source inlet pressures"
+        )
         self.add_input("dP_P_in", val=1e8 * np.ones((nn, 2)), units="Pa**2",
                        desc="exchanger pressure drops times inlet pressures")
         self.add_input("P_amb", val=1e5 * np.ones(nn), units="Pa", desc="ambient pressure")

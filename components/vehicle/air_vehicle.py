@@ -7,9 +7,9 @@ and the drag exergy destruction rate ``T0 D V / T_amb``.
 
 Segment 1 of the mission starts at Mach 0. Two smooth floors keep every term finite there:
 the aerodynamic Mach is floored at ``mach_floor`` (default 0.05) by ``(M^4 + M_f^4)^(1/4)``
-(0.02 % above M at M = 0.3, 0.0004 % at M = 0.8), and the lift coefficient is capped smoothly at ``CL_max``: at
-speeds too low to fly the wing carries what it can and the runway the rest, so drag stays
-the drag of a wing at ``CL_max``.
+(0.02 % above M at M = 0.3, 0.0004 % at M = 0.8), and the lift coefficient is capped
+smoothly at ``CL_max``: at speeds too low to fly the wing carries what it can and the
+runway the rest, so drag stays the drag of a wing at ``CL_max``.
 """
 
 import numpy as np
@@ -70,12 +70,14 @@ class FlightCondition(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        for name, units, val, desc in (("mach", None, 0.5, "flight Mach number"),
-                                       ("mach_rate", "1/s", 0.0, "rate of change of Mach"),
-                                       ("h_rate", "m/s", 0.0, "altitude rate"),
-                                       ("sos", "m/s", 300.0, "speed of sound"),
-                                       ("dsos_dh", "1/s", 0.0, "altitude gradient of speed of sound"),
-                                       ("rho", "kg/m**3", 1.0, "air density")):
+        for name, units, val, desc in (
+            ("mach", None, 0.5, "flight Mach number"),
+            ("mach_rate", "1/s", 0.0, "rate of change of Mach"),
+            ("h_rate", "m/s", 0.0, "altitude rate"),
+            ("sos", "m/s", 300.0, "speed of sound"),
+            ("dsos_dh", "1/s", 0.0, "altitude gradient of speed of sound"),
+            ("rho", "kg/m**3", 1.0, "air density"),
+        ):
             self.add_input(name, val=val * np.ones(nn), units=units, desc=desc)
         self.add_output("mach_aero", val=0.5 * np.ones(nn),
                         desc="aerodynamic Mach number (smoothly floored)")
@@ -190,7 +192,9 @@ class LiftCoefficient(om.ExplicitComponent):
         self.add_input("S_ref", val=478.0, units="m**2", desc="reference wing area",
                        tags=["dymos.static_target"])
         self.add_output("CL", val=0.2 * np.ones(nn), desc="lift coefficient (capped)")
-        self.add_output("CL_required", val=0.2 * np.ones(nn), desc="lift coefficient for 1 g flight")
+        self.add_output(
+            "CL_required", val=0.2 * np.ones(nn), desc="lift coefficient for 1 g flight"
+        )
         for out in ("CL", "CL_required"):
             self.declare_partials(out, ["mass", "q", "gamma"], rows=ar, cols=ar)
             self.declare_partials(out, "S_ref", rows=ar, cols=np.zeros(nn, dtype=int))
@@ -267,7 +271,9 @@ class ThrustRequired(om.ExplicitComponent):
         zc = np.zeros(nn, dtype=int)
         self.declare_partials("drag", ["CD", "q"], rows=ar, cols=ar)
         self.declare_partials("drag", "S_ref", rows=ar, cols=zc)
-        vars_ = ["CD", "q", "mass", "gamma"] + (["V_rate"] if self.options["acceleration_term"] else [])
+        vars_ = ["CD", "q", "mass", "gamma"] + (
+            ["V_rate"] if self.options["acceleration_term"] else []
+        )
         self.declare_partials("thrust_required", vars_, rows=ar, cols=ar)
         self.declare_partials("thrust_required", "S_ref", rows=ar, cols=zc)
 
@@ -357,8 +363,8 @@ class AirVehicle(om.Group):
     """The AVS at every node: flight condition, mass, lift, drag polar, thrust required, exergy.
 
     Promoted inputs: mach, mach_rate, h_rate, sos, dsos_dh, rho, T_amb, T0, m_fuel,
-    m_empty_payload, m_hx, S_ref (and drag_systems with ``systems_drag``). Promoted outputs: V, q, gamma, V_rate, mass, CL,
-    CL_required, CD, drag, thrust_required, Xdot_des_AVS.
+    m_empty_payload, m_hx, S_ref (and drag_systems with ``systems_drag``). Promoted outputs:
+    V, q, gamma, V_rate, mass, CL, CL_required, CD, drag, thrust_required, Xdot_des_AVS.
 
     Options
     -------
@@ -387,8 +393,12 @@ class AirVehicle(om.Group):
         self.add_subsystem("weight", VehicleMass(num_nodes=nn), promotes=["*"])
         self.add_subsystem("lift", LiftCoefficient(num_nodes=nn, CL_max=self.options["CL_max"]),
                            promotes=["*"])
-        self.add_subsystem("polar", drag_polar_component(nn, polar["mach"], polar["cl"], polar["cd"]),
-                           promotes_inputs=[("mach", "mach_aero"), "CL"], promotes_outputs=["CD"])
+        self.add_subsystem(
+            "polar",
+            drag_polar_component(nn, polar["mach"], polar["cl"], polar["cd"]),
+            promotes_inputs=[("mach", "mach_aero"), "CL"],
+            promotes_outputs=["CD"],
+        )
         self.add_subsystem("thrust", ThrustRequired(
             num_nodes=nn, acceleration_term=self.options["acceleration_term"],
             systems_drag=self.options["systems_drag"]), promotes=["*"])

@@ -38,7 +38,9 @@ class FuelConsumption(om.ExplicitComponent):
                         desc="IPP fuel burn rate")
         for name in ("fuel_flow_engines", "fuel_flow_ipp"):
             self.declare_partials("m_fuel_rate", name, rows=ar, cols=ar, val=-1.0)
-        self.declare_partials("fuel_used_engine_rate", "fuel_flow_engines", rows=ar, cols=ar, val=1.0)
+        self.declare_partials(
+            "fuel_used_engine_rate", "fuel_flow_engines", rows=ar, cols=ar, val=1.0
+        )
         self.declare_partials("fuel_used_ipp_rate", "fuel_flow_ipp", rows=ar, cols=ar, val=1.0)
 
     def compute(self, inputs, outputs):
