@@ -16,7 +16,8 @@ from pathlib import Path
 
 warnings.filterwarnings("ignore")
 
-from t2t_mdao.hx_sizing import build_hx_sizing_problem, load_sizing_case, run_global, run_local  # noqa: E402
+from t2t_mdao.config.sizing_case import load_sizing_case  # noqa: E402
+from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, run_global, run_local  # noqa: E402
 
 
 def _timeit(fn, n):

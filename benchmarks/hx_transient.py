@@ -24,8 +24,8 @@ import openmdao.api as om  # noqa: E402
 
 from t2t_mdao.components.hx.lumped import LumpedHX  # noqa: E402
 from t2t_mdao.components.hx.transient import TransientOSFHX, transient_hx_steady_state  # noqa: E402
-from t2t_mdao.data import read_design_points  # noqa: E402
-from t2t_mdao.hx_transient_study import build_single_hx_problem, global_sizing_geometry  # noqa: E402
+from t2t_mdao.config.data import read_design_points  # noqa: E402
+from t2t_mdao.studies.hx_transient import build_single_hx_problem, global_sizing_geometry  # noqa: E402
 
 
 def _timeit(fn, repeat):

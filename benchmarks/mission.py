@@ -37,11 +37,11 @@ warnings.filterwarnings("ignore")
 
 import numpy as np  # noqa: E402
 
-from t2t_mdao.data import cases_dir  # noqa: E402
-from t2t_mdao.mission_case import load_mission_case  # noqa: E402
-from t2t_mdao.problems import build_mission_problem, initialize_mission  # noqa: E402
-from t2t_mdao.run import FloatingPointCounter, mission_summary  # noqa: E402
-from t2t_mdao.thermal import HX_IDS  # noqa: E402
+from t2t_mdao.config.data import cases_dir  # noqa: E402
+from t2t_mdao.config.mission_case import load_mission_case  # noqa: E402
+from t2t_mdao.mission.problem import build_mission_problem, initialize_mission  # noqa: E402
+from t2t_mdao.mission.thermal import HX_IDS  # noqa: E402
+from t2t_mdao.studies.run import FloatingPointCounter, mission_summary  # noqa: E402
 
 #: The 18 HX design variables (pre-mission IVC outputs).
 DESIGN = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]

@@ -20,8 +20,8 @@ from pathlib import Path
 
 warnings.filterwarnings("ignore")
 
-from t2t_mdao.data import cases_dir  # noqa: E402
-from t2t_mdao.optimize import optimize_case  # noqa: E402
+from t2t_mdao.config.data import cases_dir  # noqa: E402
+from t2t_mdao.studies.optimize import optimize_case  # noqa: E402
 
 #: The original model's optimizations (T2T-SPEC 9): simulations, days.
 ORIGINAL = {"fuel": (863, 12.0), "exergy": (422, 3.0)}

@@ -20,12 +20,12 @@ from pathlib import Path
 
 warnings.filterwarnings("ignore")
 
-from t2t_mdao.casefile import read_toml  # noqa: E402
-from t2t_mdao.data import cases_dir  # noqa: E402
-from t2t_mdao.mission import phase_grids  # noqa: E402
-from t2t_mdao.mission_case import load_mission_case  # noqa: E402
-from t2t_mdao.problems import build_mission_problem, initialize_mission  # noqa: E402
-from t2t_mdao.run import FloatingPointCounter  # noqa: E402
+from t2t_mdao.config.casefile import read_toml  # noqa: E402
+from t2t_mdao.config.data import cases_dir  # noqa: E402
+from t2t_mdao.config.mission_case import load_mission_case  # noqa: E402
+from t2t_mdao.mission.ode import phase_grids  # noqa: E402
+from t2t_mdao.mission.problem import build_mission_problem, initialize_mission  # noqa: E402
+from t2t_mdao.studies.run import FloatingPointCounter  # noqa: E402
 
 
 def fly(path, segments, segment_length_s, n_axial=None):

@@ -18,6 +18,19 @@ build_optimization_problem(case)
     driver, for your own driver.
 compare_runs(dirs, out=...)
     Side-by-side tables of run folders (``t2t compare``).
+
+Packages
+--------
+``config``   case files: schema machinery, mission and sizing cases, data tables, drag polar
+``mission``  the mission in dymos: ODE and trajectory, thermal assembly, pre-mission sizing,
+             phase solvers, initial states, problem builders
+``studies``  per-HX sizing, the single-HX transient study, ``t2t run``, ``t2t optimize``
+``post``     plots, reports, an optimization's convergence, ``t2t compare``
+``components`` (installed from the repository's ``components/``): every subsystem's
+             OpenMDAO components
+
+Layers: ``components`` < ``config`` < ``mission`` < ``post`` < ``studies`` < ``cli``; a
+module imports only from its own layer or those below it.
 """
 
 __version__ = "0.1.0"
@@ -34,16 +47,17 @@ warnings.filterwarnings("ignore", message=".*INF_BOUND.*")
 # treats the phases (and, with them, the model) as atomic for derivatives: by design, and
 # said at the set-up of every optimization in a 14-line warning
 warnings.filterwarnings("ignore", message=".*nonlinear solver that computes gradients")
-# a phase that reaches the round-off floor of its residual stalls (t2t_mdao/solvers.py
+# a phase that reaches the round-off floor of its residual stalls (t2t_mdao/mission/solvers.py
 # PhaseNewton floor_atol, counted as round_off_stops); OpenMDAO takes a third stalled
 # iteration for a bound violation and says so in a 4-line warning naming no bound
 warnings.filterwarnings("ignore", message="Your model has stalled three times")
 
-from .compare import compare_runs  # noqa: E402,F401
-from .hx_sizing import build_hx_sizing_problem, load_sizing_case, size_hx  # noqa: E402,F401
-from .optimize import build_optimization_problem, optimize_case  # noqa: E402,F401
-from .problems import build_mission_problem, initialize_mission  # noqa: E402,F401
-from .run import run_case  # noqa: E402,F401
+from t2t_mdao.config.sizing_case import load_sizing_case  # noqa: E402,F401
+from t2t_mdao.mission.problem import build_mission_problem, initialize_mission  # noqa: E402,F401
+from t2t_mdao.post.compare import compare_runs  # noqa: E402,F401
+from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, size_hx  # noqa: E402,F401
+from t2t_mdao.studies.optimize import build_optimization_problem, optimize_case  # noqa: E402,F401
+from t2t_mdao.studies.run import run_case  # noqa: E402,F401
 
 __all__ = ["size_hx", "build_hx_sizing_problem", "load_sizing_case", "run_case",
            "build_mission_problem", "initialize_mission", "optimize_case",

@@ -10,7 +10,7 @@ import sys
 import time
 import warnings
 
-from .errors import UserInputError
+from t2t_mdao.errors import UserInputError
 
 
 class _Parser(argparse.ArgumentParser):
@@ -21,7 +21,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_size_hx(args):
-    from .hx_sizing import size_hx
+    from t2t_mdao.studies.hx_sizing import size_hx
 
     t0 = time.perf_counter()
     size_hx(hx=args.hx, method=args.method, fin_efficiency=args.fin_efficiency, case=args.case,
@@ -30,14 +30,14 @@ def _cmd_size_hx(args):
 
 
 def _cmd_run(args):
-    from .run import run_case
+    from t2t_mdao.studies.run import run_case
 
     summary = run_case(args.case, out=args.out, verbose=True)
     print(format_summary(summary), flush=True)
 
 
 def _cmd_optimize(args):
-    from .optimize import optimize_case
+    from t2t_mdao.studies.optimize import optimize_case
 
     res = optimize_case(args.case, objective=args.objective, out=args.out, start=args.start,
                         maxiter=args.maxiter, verbose=True)
@@ -58,14 +58,14 @@ def format_optimization(res):
 
 
 def _cmd_report(args):
-    from .reports import rebuild_report
+    from t2t_mdao.post.reports import rebuild_report
 
     plots = rebuild_report(args.dir)
     print(f"rebuilt report.html and {len(plots)} plots in {args.dir}", flush=True)
 
 
 def _cmd_compare(args):
-    from .compare import compare_runs, format_comparison
+    from t2t_mdao.post.compare import compare_runs, format_comparison
 
     print(format_comparison(compare_runs(args.dirs, out=args.out)), flush=True)
 

@@ -4,7 +4,7 @@ import json
 
 import openmdao.api as om
 
-from t2t_mdao.data import cases_dir, read_design_points
+from t2t_mdao.config.data import cases_dir, read_design_points
 
 #: The shipped per-HX global optima (``t2t size-hx --method global``, seed 0), the
 #: exchangers of every thermal case; ``test_hx_sizing_study`` checks that a fresh global
@@ -20,7 +20,7 @@ def shipped_global_designs():
 
 def shipped_global_geometry(hx_id):
     """The rating geometry (``sized_geometry``) of one shipped global optimum."""
-    from t2t_mdao.hx_transient_study import sized_geometry
+    from t2t_mdao.studies.hx_transient import sized_geometry
 
     return sized_geometry(read_design_points()[hx_id], shipped_global_designs()[hx_id]["design"])
 

@@ -14,8 +14,8 @@ from t2t_mdao.components.vehicle.air_vehicle import (
     smooth_cap,
     smooth_floor,
 )
-from t2t_mdao.data import data_path
-from t2t_mdao.drag_polar import CL_GRID, MACH_GRID, generic_polar, read_polar_csv
+from t2t_mdao.config.data import data_path
+from t2t_mdao.config.drag_polar import CL_GRID, MACH_GRID, generic_polar, read_polar_csv
 
 from helpers import component_problem as _problem
 

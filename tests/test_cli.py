@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from t2t_mdao.cli import main
-from t2t_mdao.data import data_path
+from t2t_mdao.config.data import data_path
 
 
 def _run(args, capsys):

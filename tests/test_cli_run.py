@@ -5,7 +5,7 @@ import shutil
 import pytest
 
 from t2t_mdao.cli import main
-from t2t_mdao.data import cases_dir, data_path
+from t2t_mdao.config.data import cases_dir, data_path
 
 
 def _case(tmp_path, text, profile_rows=None, duty_rows=None):

@@ -12,8 +12,8 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from t2t_mdao.components.constants import G0, T_STD
 from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction, VehicleExergyBalance
 from t2t_mdao.components.mission_aggregates import MissionIntegral, segment_weights
-from t2t_mdao.mission import phase_grids
-from t2t_mdao.mission_case import load_mission_case
+from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.mission.ode import phase_grids
 
 from helpers import component_problem
 

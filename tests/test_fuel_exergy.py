@@ -7,7 +7,7 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from t2t_mdao.components.constants import LHV_JP8
 from t2t_mdao.components.exergy.fuel_exergy import FuelExergy
-from t2t_mdao.data import read_jp8_surrogate
+from t2t_mdao.config.data import read_jp8_surrogate
 
 FUEL = read_jp8_surrogate()
 

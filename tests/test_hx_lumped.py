@@ -10,7 +10,7 @@ from t2t_mdao.components.constants import MATERIALS, SIDES
 from t2t_mdao.components.hx.lumped import LumpedHX, lumped_hx_states, lumped_hx_steady_state
 from t2t_mdao.components.hx.transient import STATIC_INPUTS, TransientOSFHX
 from t2t_mdao.components.properties.fluids import get_fluid
-from t2t_mdao.data import read_design_points
+from t2t_mdao.config.data import read_design_points
 
 POINTS = read_design_points()
 #: a sized core (HX 1 of the global sizing; the lumped model only reads areas, D_h, masses)

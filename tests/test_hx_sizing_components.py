@@ -14,7 +14,7 @@ from t2t_mdao.components.hx.sizing import (
     InfeasibleDutyError,
     counterflow_ntu,
 )
-from t2t_mdao.data import read_design_points
+from t2t_mdao.config.data import read_design_points
 
 
 def counterflow_eps(ntu, cr):

@@ -7,7 +7,8 @@ import openmdao.api as om
 import pytest
 
 from t2t_mdao import size_hx
-from t2t_mdao.hx_sizing import load_sizing_case, run_global, run_local
+from t2t_mdao.config.sizing_case import load_sizing_case
+from t2t_mdao.studies.hx_sizing import run_global, run_local
 
 from helpers import shipped_global_designs
 

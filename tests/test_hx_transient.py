@@ -30,8 +30,8 @@ from t2t_mdao.components.hx.transient import (
     transient_hx_steady_state,
 )
 from t2t_mdao.components.properties.fluids import Fluid, PropertyRangeError, get_fluid
-from t2t_mdao.data import read_design_points
-from t2t_mdao.hx_transient_study import hx_time_constants
+from t2t_mdao.config.data import read_design_points
+from t2t_mdao.studies.hx_transient import hx_time_constants
 
 from helpers import shipped_global_geometry
 

@@ -8,9 +8,9 @@ import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from t2t_mdao.components.hx.transient import transient_hx_steady_state
-from t2t_mdao.data import read_design_points
+from t2t_mdao.config.data import read_design_points
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.hx_transient_study import SmoothRampInputs, run_single_hx_study
+from t2t_mdao.studies.hx_transient import SmoothRampInputs, run_single_hx_study
 
 from helpers import shipped_global_geometry
 

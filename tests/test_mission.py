@@ -16,11 +16,11 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from t2t_mdao.casefile import read_toml
-from t2t_mdao.data import cases_dir
-from t2t_mdao.mission_case import load_mission_case
-from t2t_mdao.problems import build_mission_problem, initialize_mission
-from t2t_mdao.run import run_case
+from t2t_mdao.config.casefile import read_toml
+from t2t_mdao.config.data import cases_dir
+from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
+from t2t_mdao.studies.run import run_case
 
 CASE = cases_dir() / "mission.toml"
 SHORT_SEGMENTS = 3

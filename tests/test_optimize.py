@@ -14,11 +14,13 @@ import pytest
 from test_thermal_mission import short_case_data
 
 from t2t_mdao.cli import main
-from t2t_mdao.data import cases_dir
-from t2t_mdao.drivers import BackOffScipyDriver, pyoptsparse_optimizer
+from t2t_mdao.config.data import cases_dir
+from t2t_mdao.config.mission_case import load_mission_case
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.mission_case import load_mission_case
-from t2t_mdao.optimize import (
+from t2t_mdao.mission.problem import initialize_mission
+from t2t_mdao.mission.thermal import HX_IDS
+from t2t_mdao.studies.drivers import BackOffScipyDriver, pyoptsparse_optimizer
+from t2t_mdao.studies.optimize import (
     DEFAULT_BOUNDS,
     build_optimization_problem,
     make_driver,
@@ -26,8 +28,6 @@ from t2t_mdao.optimize import (
     optimize_settings,
     solve_final_design,
 )
-from t2t_mdao.problems import initialize_mission
-from t2t_mdao.thermal import HX_IDS
 
 
 class FlakyParaboloid(om.ExplicitComponent):

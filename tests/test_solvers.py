@@ -5,8 +5,8 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
-from t2t_mdao.run import FloatingPointCounter
-from t2t_mdao.solvers import ErrorBackoffLS, FullStep, PhaseNewton, SolveLog
+from t2t_mdao.mission.solvers import ErrorBackoffLS, FullStep, PhaseNewton, SolveLog
+from t2t_mdao.studies.run import FloatingPointCounter
 
 
 class Arctan(om.ImplicitComponent):

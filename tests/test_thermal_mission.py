@@ -20,12 +20,12 @@ import pytest
 from test_aptms import _balances as aptms_balances
 from test_ftms import _balances as ftms_balances
 
-from t2t_mdao.casefile import read_toml
-from t2t_mdao.data import cases_dir
-from t2t_mdao.mission_case import load_mission_case
-from t2t_mdao.problems import build_mission_problem, initialize_mission, simulate_bdf
-from t2t_mdao.run import run_case
-from t2t_mdao.thermal import HX_IDS
+from t2t_mdao.config.casefile import read_toml
+from t2t_mdao.config.data import cases_dir
+from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.mission.problem import build_mission_problem, initialize_mission, simulate_bdf
+from t2t_mdao.mission.thermal import HX_IDS
+from t2t_mdao.studies.run import run_case
 
 SHORT_SEGMENTS = 2
 
@@ -300,8 +300,8 @@ def test_full_mission_cases(name, tmp_path):
 def test_segment_ode_solves_once_per_point(short_mission):
     # the settle and the BDF march ask for the Jacobian where they have just evaluated the
     # rates: the model is solved once there, and the Jacobian is the one a fresh solve gives
-    from t2t_mdao.initial import SegmentODE, mission_states
-    from t2t_mdao.problems import _thermal_start
+    from t2t_mdao.mission.initial import SegmentODE, mission_states
+    from t2t_mdao.mission.problem import _thermal_start
 
     prob, case = short_mission
     static, x0, _ = _thermal_start(prob, case, prob.thermal)

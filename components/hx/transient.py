@@ -119,7 +119,7 @@ def default_dynamic(fluids):
     At the six sized design points the air cells have time constants of 0.4-1.3 ms (0.1-0.3 %
     of the wall's 0.1-0.5 s), while PAO and JP-8 hold 2-10 kg in the core with 0.16-1.2 s,
     as slow as the wall and with as much heat capacity (see ``hx_time_constants`` in
-    :mod:`t2t_mdao.hx_transient_study`).
+    :mod:`t2t_mdao.studies.hx_transient`).
     """
     return tuple(not resolve_fluid(f).is_gas for f in fluids)
 
@@ -1226,7 +1226,7 @@ def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
     model itself), so the values are the model's own equilibrium: start dymos phases from
     them (NUMERICS.md: fast states must start at equilibrium). With arrays of operating
     points it returns the quasi-steady trajectory, the right initial *guess* at every node
-    of a phase (see :func:`t2t_mdao.hx_transient_study.build_single_hx_problem`).
+    of a phase (see :func:`t2t_mdao.studies.hx_transient.build_single_hx_problem`).
 
     Parameters
     ----------

@@ -8,14 +8,11 @@ import html
 import json
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import openmdao.api as om
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import openmdao.api as om  # noqa: E402
-
-from .errors import UserInputError  # noqa: E402
+from t2t_mdao.errors import UserInputError
+from t2t_mdao.post.figures import pyplot
 
 #: Mission plots: file stem -> (title, y label, [(timeseries name, units, label, scale[,
 #: column of a 2-D series])]).
@@ -103,6 +100,7 @@ def load_final_case(run_dir):
 
 
 def _finish(fig, ax, case, phases, out_dir, stem, title, ylabel, legend):
+    plt = pyplot()
     bounds = [case.get_val(f"traj.{ph}.timeseries.time", units="s").ravel()[0] for ph in phases]
     for b in bounds[1:]:
         ax.axvline(b, color="0.85", lw=0.6, zorder=0)
@@ -122,6 +120,7 @@ def _finish(fig, ax, case, phases, out_dir, stem, title, ylabel, legend):
 def plot_mission(case, out_dir, plots=None):
     """Write one PNG per entry of ``plots`` (default :data:`MISSION_PLOTS`, then the exergy
     plots of :func:`plot_exergy`); return the file names."""
+    plt = pyplot()
     out_dir = Path(out_dir)
     phases = phase_names(case)
     written = []
@@ -157,6 +156,7 @@ def plot_exergy(case, out_dir, phases=None):
     both dead states of T2T-SPEC 8: the entropy generation is the run's; only ``T0``
     changes (local ambient or 298.15 K).
     """
+    plt = pyplot()
     from t2t_mdao.components.constants import T_STD
 
     phases = phases or phase_names(case)
@@ -252,12 +252,13 @@ def rebuild_report(run_dir):
     opt_path = run_dir / "optimization.json"
     if opt_path.is_file() and (run_dir / "driver_cases.sql").is_file():
         # a `t2t optimize` folder: its convergence plot from the driver recorder
-        from .optimize import plot_convergence
+        from t2t_mdao.mission.problem import OBJECTIVE_OUTPUTS
+        from t2t_mdao.post.convergence import plot_convergence
 
         opt = json.loads(opt_path.read_text())
         cons = {k: tuple(v) for k, v in opt["constraints"].items()}
-        plots.append(plot_convergence(run_dir / "driver_cases.sql", opt["objective"], cons,
-                                      run_dir))
+        plots.append(plot_convergence(run_dir / "driver_cases.sql", opt["objective"],
+                                      OBJECTIVE_OUTPUTS[opt["objective"]], cons, run_dir))
     plots += plot_mission(case, run_dir)
     write_report_html(run_dir, summary, plots)
     return plots

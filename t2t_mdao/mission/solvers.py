@@ -213,7 +213,7 @@ class PhaseNewton(om.NewtonSolver):
             self.options["stall_tol"] = floor_atol
             self.options["stall_tol_type"] = "abs"
         #: called once, with no argument, before the next solve (then cleared): how a phase
-        #: is seeded from the converged phase before it (t2t_mdao/initial.py)
+        #: is seeded from the converged phase before it (t2t_mdao/mission/initial.py)
         self.before_solve = None
         #: the residuals are those of the present outputs (see _single_iteration)
         self._residuals_current = False

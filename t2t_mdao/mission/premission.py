@@ -16,8 +16,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
 from t2t_mdao.components.hx.sizing import HXSizing
-
-from .errors import UserInputError
+from t2t_mdao.errors import UserInputError
 
 #: Mission design variables of one exchanger, with units.
 HX_DESIGN_VARIABLES = {"s": "mm", "L": "m"}

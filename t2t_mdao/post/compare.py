@@ -9,8 +9,8 @@ import html
 import json
 from pathlib import Path
 
-from .errors import UserInputError
-from .output import atomic_write_json
+from t2t_mdao.errors import UserInputError
+from t2t_mdao.output import atomic_write_json
 
 #: Mission rows of the comparison: (label, summary key path, format).
 MISSION_ROWS = (

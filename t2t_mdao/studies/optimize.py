@@ -10,9 +10,9 @@ thermal systems (fuel temperatures, IPP TIT and speed) through their smooth miss
 ~0.3 K / 1 K / 100 rpm). Derivatives are analytic (adjoint) through the whole transient
 mission.
 
-Driver (:mod:`t2t_mdao.drivers`): ``om.pyOptSparseDriver`` with SNOPT or IPOPT when
+Driver (:mod:`t2t_mdao.studies.drivers`): ``om.pyOptSparseDriver`` with SNOPT or IPOPT when
 pyOptSparse has them (they back off from failed evaluations themselves), otherwise
-:class:`~t2t_mdao.drivers.BackOffScipyDriver`, OpenMDAO's SLSQP driver taught to back off
+:class:`~t2t_mdao.studies.drivers.BackOffScipyDriver`, OpenMDAO's SLSQP driver taught to back off
 from a failed model evaluation (a phase's Newton solve that does not converge, an exchanger
 that cannot be sized): the model returns to its last converged state and the optimizer sees
 a penalized objective there, so its line search shortens the step.
@@ -28,23 +28,32 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from .casefile import Field, validate
-from .drivers import make_optimizer_driver, pyoptsparse_optimizer
-from .errors import UserInputError
-from .mission_case import MissionCase, load_mission_case
-from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
-from .premission import HX_DESIGN_VARIABLES
-from .problems import MISSION_LIMITS, build_mission_problem, initialize_mission
-from .run import FloatingPointCounter, StepTimer, add_problem_recorder, finish_run, write_run_files
-from .thermal import HX_IDS
+from t2t_mdao.config.casefile import Field, validate
+from t2t_mdao.config.mission_case import MissionCase, load_mission_case
+from t2t_mdao.errors import UserInputError
+from t2t_mdao.mission.premission import HX_DESIGN_VARIABLES
+from t2t_mdao.mission.problem import (
+    MISSION_LIMITS,
+    OBJECTIVE_OUTPUTS,
+    build_mission_problem,
+    initialize_mission,
+)
+from t2t_mdao.mission.thermal import HX_IDS
+from t2t_mdao.output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
+from t2t_mdao.post.convergence import max_violation, plot_convergence
+from t2t_mdao.studies.drivers import make_optimizer_driver, pyoptsparse_optimizer
+from t2t_mdao.studies.run import (
+    FloatingPointCounter,
+    StepTimer,
+    add_problem_recorder,
+    finish_run,
+    write_run_files,
+)
 
 OBJECTIVES = ("fuel", "exergy")
 #: Default bounds of each objective (T2T-SPEC 9): fin channel width s (mm), core length L (m).
 DEFAULT_BOUNDS = {"fuel": {"s": (0.83, 2.08), "L": (0.05, 2.5)},
                   "exergy": {"s": (0.83, 1.0), "L": (0.05, 1.5)}}
-#: Objective outputs: (problem output, units, description).
-OBJECTIVE_OUTPUTS = {"fuel": ("mission_fuel.fuel_total", "kg", "mission fuel, engines + IPP"),
-                     "exergy": ("exergy.X_des_total", "GJ", "total vehicle exergy destroyed")}
 #: Objective scaling (the optimizer sees ~1): the mission's order of magnitude.
 OBJECTIVE_REF = {"fuel": 1.0e4, "exergy": 500.0}
 
@@ -175,8 +184,8 @@ def center_start(case, opt):
     roughly as L^5, to 10^4-10^7 times the limit there, where the mission cannot be flown.)
     Returns ``{id: {"s": (2,) mm, "L": m}}``.
     """
-    from .premission import HXDesignBank
-    from .problems import hx_inputs
+    from t2t_mdao.mission.premission import HXDesignBank
+    from t2t_mdao.mission.problem import hx_inputs
 
     points, settings, designs = hx_inputs(case)
     (s_lo, s_hi), (L_lo, L_hi) = opt["bounds"]["s"], opt["bounds"]["L"]
@@ -204,8 +213,8 @@ def individual_start(case, opt):
     the mission's design variables; milliseconds per exchanger). Returns
     ``{id: {"s": (2,) mm, "L": m}}`` and the ids that were re-sized.
     """
-    from .premission import HXDesignBank
-    from .problems import hx_inputs
+    from t2t_mdao.mission.premission import HXDesignBank
+    from t2t_mdao.mission.problem import hx_inputs
 
     points, settings, designs = hx_inputs(case)
     (s_lo, s_hi), (L_lo, L_hi) = opt["bounds"]["s"], opt["bounds"]["L"]
@@ -291,57 +300,10 @@ def _set_start(prob, start):
         prob.set_val(f"pre_mission.design.hx{i}_L", d["L"], units="m")
 
 
-def max_violation(values, cons):
-    """Largest constraint violation, relative to each bound (0 when feasible)."""
-    worst = 0.0
-    for name, (lo, hi, _) in cons.items():
-        v = np.asarray(values[name], dtype=float)
-        for bound, sign in ((lo, -1.0), (hi, 1.0)):
-            if bound is None:
-                continue
-            scale = max(abs(bound), 1.0)
-            worst = max(worst, float(np.max(sign * (v - bound) / scale)))
-    return max(worst, 0.0)
-
-
 def _constraint_values(prob, cons):
     return {name: prob.get_val(name, units=units) for name, (_, _, units) in cons.items()}
 
 
-def convergence_history(driver_sql, objective, cons):
-    """Objective and max constraint violation of every recorded driver evaluation."""
-    reader = om.CaseReader(str(driver_sql))
-    obj_name, units, _ = OBJECTIVE_OUTPUTS[objective]
-    f, viol = [], []
-    for cid in reader.list_cases("driver", recurse=False, out_stream=None):
-        c = reader.get_case(cid)
-        f.append(float(c.get_val(obj_name, units=units)[0]))
-        viol.append(max_violation({n: c.get_val(n, units=u) for n, (_, _, u) in cons.items()},
-                                  cons))
-    return np.array(f), np.array(viol)
-
-
-def plot_convergence(driver_sql, objective, cons, out_dir):
-    """``convergence.png``: objective and max constraint violation per model evaluation."""
-    from .reports import plt  # pyplot on the Agg backend
-
-    f, viol = convergence_history(driver_sql, objective, cons)
-    _, units, desc = OBJECTIVE_OUTPUTS[objective]
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
-    k = np.arange(len(f))
-    a1.plot(k, f, "o-", ms=3)
-    a1.set_ylabel(f"{desc}, {units}")
-    a1.set_title(f"Mission-integrated optimization ({objective})")
-    a2.semilogy(k, np.maximum(viol, 1e-12), "o-", ms=3, color="C3")
-    a2.set_ylabel("max constraint violation\n(relative to the bound)")
-    a2.set_xlabel("model evaluation")
-    a2.xaxis.get_major_locator().set_params(integer=True)
-    for ax in (a1, a2):
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(Path(out_dir) / "convergence.png", dpi=110)
-    plt.close(fig)
-    return "convergence.png"
 
 
 def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verbose=False):
@@ -456,7 +418,8 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
     # the reports' time in timing_s
     optimization["wall_s"] = timer.total()
     atomic_write_json(out_dir / "optimization.json", optimization)
-    plots = [plot_convergence(out_dir / "driver_cases.sql", opt["objective"], cons, out_dir)]
+    plots = [plot_convergence(out_dir / "driver_cases.sql", opt["objective"],
+                              OBJECTIVE_OUTPUTS[opt["objective"]], cons, out_dir)]
     write_run_files(out_dir, summary, extra_plots=plots, timing=timer)
     optimization["timing_s"] = summary["timing_s"]
     optimization["wall_s"] = timer.total()

@@ -6,11 +6,11 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from .mission_case import MissionCase, load_mission_case
-from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
-from .problems import build_mission_problem, initialize_mission
-from .reports import load_final_case, plot_mission, write_report_html
-from .thermal import HX_IDS
+from t2t_mdao.config.mission_case import MissionCase, load_mission_case
+from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
+from t2t_mdao.mission.thermal import HX_IDS
+from t2t_mdao.output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
+from t2t_mdao.post.reports import load_final_case, plot_mission, write_report_html
 
 
 def _phase_values(prob, case, name, units=None):
@@ -20,7 +20,7 @@ def _phase_values(prob, case, name, units=None):
 
 def hx_summary(prob, case):
     """Per-HX mass, pressure drops and design variables (the ``hx`` block of summary.json)."""
-    from .problems import hx_inputs
+    from t2t_mdao.mission.problem import hx_inputs
 
     points, _, _ = hx_inputs(case)
     out = {}
@@ -58,7 +58,7 @@ def thermal_summary(prob, case):
 def exergy_summary(prob, case):
     """Exergy destroyed by subsystem (GJ), shares, fuel exergy and entropy-generation minima.
 
-    ``exergy_destroyed_GJ`` are the mission integrals of :func:`~t2t_mdao.problems.
+    ``exergy_destroyed_GJ`` are the mission integrals of :func:`~t2t_mdao.mission.problem.
     build_mission_problem`'s ``exergy`` group; ``min_entropy_generation_W_per_K`` is the
     smallest rate of any subsystem, exchanger or of the wake at any node (>= 0: second law).
     """
@@ -133,7 +133,7 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     out : path-like, optional
         Output folder (``reports/<case name>/`` by default).
     engine_builder : callable, optional
-        Replace the turbofan model (see :class:`~t2t_mdao.mission.T2TMissionODE`).
+        Replace the turbofan model (see :class:`~t2t_mdao.mission.ode.T2TMissionODE`).
     verbose : bool
         Print progress.
 

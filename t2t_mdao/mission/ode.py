@@ -20,7 +20,7 @@ from t2t_mdao.components.exergy.fuel_exergy import FuelExergy
 from t2t_mdao.components.vehicle.air_vehicle import AirVehicle
 from t2t_mdao.components.vehicle.fuel_consumption import FuelConsumption
 from t2t_mdao.components.vehicle.segment_profile import SegmentProfile
-from t2t_mdao.solvers import ErrorBackoffLS, FullStep, PhaseNewton
+from t2t_mdao.mission.solvers import ErrorBackoffLS, FullStep, PhaseNewton
 
 #: Descriptions of the duty-cycle signals (column names of the duty tables).
 DUTY_DESC = {
@@ -328,7 +328,7 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None
             newton.linesearch = om.BoundsEnforceLS()
         else:
             # Newton also moves the explicit outputs of the thermal loops: full steps (a
-            # backtracking line search rejects good steps here, t2t_mdao/solvers.py), an
+            # backtracking line search rejects good steps here, t2t_mdao/mission/solvers.py), an
             # iterate where a component has no physical answer (a negative flow, a
             # non-positive wall temperature) backed off instead of failing the solve
             newton.linesearch = ErrorBackoffLS(maxiter=12, retry_on_analysis_error=True,

@@ -19,120 +19,20 @@ optimizer iterations under ``start_<k>`` / ``local`` prefixes) readable with
 """
 
 import time
-from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import (
-    DEFAULT_DESIGN_PRESSURE,
-    DEFAULT_ETA_0,
-    DEFAULT_MATERIAL,
-    MATERIALS,
-)
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
-from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS, HXSizing
+from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, HXSizing
 from t2t_mdao.components.properties.fluids import get_fluid
-
-from .casefile import Field, read_toml, resolve_path, validate
-from .data import SIZING_VARIABLES, cases_dir, read_bounds, read_design_points
-from .drivers import make_optimizer_driver
-from .errors import UserInputError
-from .output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
+from t2t_mdao.config.data import SIZING_VARIABLES, read_bounds
+from t2t_mdao.config.sizing_case import SizingSettings, load_sizing_case
+from t2t_mdao.errors import UserInputError
+from t2t_mdao.output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
+from t2t_mdao.studies.drivers import make_optimizer_driver
 
 METHODS = ("local", "global")
-
-#: Case-file schema of the ``[hx_sizing]`` section (all optional).
-SIZING_SCHEMA = {
-    "design_points": Field(str, "data/hx_design_points.csv",
-                           doc="CSV of design points, relative to the case file"),
-    "bounds": Field(str, "data/hx_bounds.csv", doc="CSV of bounds and start point"),
-    "fin_efficiency": Field(str, "fixed", choices=FIN_EFFICIENCY_MODES,
-                            doc="fixed eta_0 or straight-fin efficiency (spec 7.6)"),
-    "eta_0": Field(float, DEFAULT_ETA_0, lo=0.0, hi=1.0, lo_open=True,
-                   doc="overall surface efficiency when fixed"),
-    "material": Field(str, DEFAULT_MATERIAL, choices=tuple(MATERIALS), doc="core material"),
-    "ntu_split": Field(str, "equal_resistance", choices=NTU_SPLITS,
-                       doc="split of the overall Ntu between the sides"),
-    "include_fluid_holdup": Field(bool, False, doc="count fluid hold-up in the mass"),
-    "gas_pressure_Pa": Field(float, DEFAULT_DESIGN_PRESSURE, lo=1.0e3, hi=1.0e7,
-                             doc="pressure of gas streams at the design points, Pa"),
-    "pressure_Pa": Field(dict, {}, doc="per-HX [P_cold, P_hot] overrides, Pa"),
-    "local": {
-        "maxiter": Field(int, 300, lo=1, hi=100000, doc="optimizer iteration limit"),
-        "tol": Field(float, 1e-9, lo=0.0, hi=1e-2, lo_open=True, doc="optimizer tolerance"),
-    },
-    "global": {
-        "samples": Field(int, 200, lo=10, hi=1000000, doc="Latin-hypercube samples"),
-        "starts": Field(int, 12, lo=1, hi=10000, doc="gradient searches from the best samples"),
-        "seed": Field(int, 0, lo=0, hi=2**31 - 1, doc="random seed of the DOE"),
-        "criterion": Field(str, "maximin", choices=("maximin", "center", "centermaximin",
-                                                    "correlation", "random"),
-                           doc="Latin-hypercube criterion"),
-    },
-}
-
-
-@dataclass
-class SizingSettings:
-    """Validated settings of a sizing study (see :data:`SIZING_SCHEMA`)."""
-
-    fin_efficiency: str = "fixed"
-    eta_0: float = DEFAULT_ETA_0
-    material: str = DEFAULT_MATERIAL
-    ntu_split: str = "equal_resistance"
-    include_fluid_holdup: bool = False
-    local_maxiter: int = 300
-    local_tol: float = 1e-9
-    samples: int = 200
-    starts: int = 12
-    seed: int = 0
-    criterion: str = "maximin"
-
-    @classmethod
-    def from_section(cls, sec):
-        return cls(fin_efficiency=sec["fin_efficiency"], eta_0=sec["eta_0"],
-                   material=sec["material"], ntu_split=sec["ntu_split"],
-                   include_fluid_holdup=sec["include_fluid_holdup"],
-                   local_maxiter=sec["local"]["maxiter"], local_tol=sec["local"]["tol"],
-                   samples=sec["global"]["samples"], starts=sec["global"]["starts"],
-                   seed=sec["global"]["seed"], criterion=sec["global"]["criterion"])
-
-
-def load_sizing_case(case=None):
-    """Read a sizing case (path, dict or None for the shipped default).
-
-    Returns
-    -------
-    points : dict of DesignPoint
-    bounds : SizingBounds
-    settings : SizingSettings
-    """
-    if case is None:
-        case = cases_dir() / "hx_sizing.toml"
-    if isinstance(case, dict):
-        data, base, where = case, Path.cwd(), "case: "
-    else:
-        data, base, where = read_toml(case), Path(case).parent, f"{case}: "
-    sec = validate(SIZING_SCHEMA, data.get("hx_sizing", {}), prefix="hx_sizing.", where=where)
-    extra = set(data) - {"hx_sizing", "case"}
-    if extra:
-        raise UserInputError(f"{where}{sorted(extra)[0]} is not a known section; "
-                             f"allowed: case, hx_sizing")
-    pressures = {}
-    for hx_id, val in sec["pressure_Pa"].items():
-        field = Field(list, length=2, item=float, lo=1.0e3, hi=1.0e7)
-        pressures[str(hx_id)] = field.validate(val, f"hx_sizing.pressure_Pa.{hx_id}", where)
-    dp_path = resolve_path(sec["design_points"], base, "hx_sizing.design_points", where)
-    b_path = resolve_path(sec["bounds"], base, "hx_sizing.bounds", where)
-    points = read_design_points(dp_path, gas_pressure=sec["gas_pressure_Pa"], pressures=pressures)
-    unknown = set(pressures) - set(points)
-    if unknown:
-        raise UserInputError(f"{where}hx_sizing.pressure_Pa.{sorted(unknown)[0]} names no HX; "
-                             f"allowed ids: {', '.join(points)}")
-    return points, read_bounds(b_path), SizingSettings.from_section(sec)
-
 
 def check_duty(dp, settings=None):
     """Raise :class:`UserInputError` if the design duty of ``dp`` cannot be transferred."""
@@ -468,7 +368,7 @@ def size_hx(hx="all", method="both", fin_efficiency=None, case=None, out=None, s
         if primary is None:
             primary = results
     atomic_write_json(out_dir / "hx_sizing.json", primary)
-    from .hx_sizing_report import write_sizing_report
+    from t2t_mdao.post.hx_sizing_report import write_sizing_report
     write_sizing_report(out_dir)
     return primary
 

@@ -8,17 +8,22 @@ variables/objectives (the HX design variables are ``pre_mission.design.hx<id>_s`
 import numpy as np
 import openmdao.api as om
 
-from .casefile import resolve_path
-from .hx_sizing import load_sizing_case
-from .mission import FUEL_STATES, build_trajectory, phase_grids, turbofan_builder
-from .mission_case import MissionCase, load_mission_case
-from .premission import HXDesignBank, read_hx_sizes
-from .solvers import SolveLog
-from .thermal import HX_IDS, ThermalSystem
+from t2t_mdao.config.casefile import resolve_path
+from t2t_mdao.config.mission_case import MissionCase, load_mission_case
+from t2t_mdao.config.sizing_case import load_sizing_case
+from t2t_mdao.mission.ode import FUEL_STATES, build_trajectory, phase_grids, turbofan_builder
+from t2t_mdao.mission.premission import HXDesignBank, read_hx_sizes
+from t2t_mdao.mission.solvers import SolveLog
+from t2t_mdao.mission.thermal import HX_IDS, ThermalSystem
+
+#: The mission's objectives, outputs of every problem :func:`build_mission_problem` builds:
+#: name -> (problem output, units, description).
+OBJECTIVE_OUTPUTS = {"fuel": ("mission_fuel.fuel_total", "kg", "mission fuel, engines + IPP"),
+                     "exergy": ("exergy.X_des_total", "GJ", "total vehicle exergy destroyed")}
 
 
 def _base_dir(case):
-    from .data import cases_dir
+    from t2t_mdao.config.data import cases_dir
 
     return case.path.parent if case.path is not None else cases_dir()
 
@@ -38,8 +43,8 @@ def hx_inputs(case):
 def build_mission_problem(case, engine_builder=None, name=None):
     """An unconfigured problem flying ``case`` (a path, dict or :class:`MissionCase`).
 
-    Model: ``pre_mission`` (:class:`~t2t_mdao.premission.HXDesignBank`) then ``traj``
-    (:func:`~t2t_mdao.mission.build_trajectory`), the exchanger mass connected to the
+    Model: ``pre_mission`` (:class:`~t2t_mdao.mission.premission.HXDesignBank`) then ``traj``
+    (:func:`~t2t_mdao.mission.ode.build_trajectory`), the exchanger mass connected to the
     trajectory parameter ``m_hx``.
     """
     if not isinstance(case, MissionCase):
@@ -61,7 +66,7 @@ def build_mission_problem(case, engine_builder=None, name=None):
     prob.case = case
     prob.thermal = thermal
     prob.engine_builder = engine_builder or turbofan_builder
-    prob.solve_log = log  # every phase solve and line-search back-off (t2t_mdao/solvers.py)
+    prob.solve_log = log  # every phase solve and line-search back-off (t2t_mdao/mission/solvers.py)
     return prob
 
 
@@ -128,7 +133,7 @@ def initialize_mission(prob, case=None, verbose=False):
 
     Fuel states follow a burn guess (the first phase's value is the fixed initial fuel). With
     the thermal subsystems, their states are set to the quasi-steady solution at every node
-    (:mod:`t2t_mdao.initial`): the fuel tank at ambient temperature, everything else at
+    (:mod:`t2t_mdao.mission.initial`): the fuel tank at ambient temperature, everything else at
     equilibrium with the flight condition.
     """
     case = case or prob.case
@@ -173,11 +178,11 @@ def _thermal_start(prob, case, thermal):
 def simulate_bdf(prob, case=None):
     """Independent re-integration of a thermal mission with SciPy's stiff BDF method.
 
-    From the same settled initial state, with exact Jacobians (:mod:`t2t_mdao.initial`).
+    From the same settled initial state, with exact Jacobians (:mod:`t2t_mdao.mission.initial`).
     Returns ``{segment name: (times since the segment start, {state: values})}`` at the
     collocation nodes of each phase. Minutes for the 12 segments.
     """
-    from .initial import initial_states
+    from t2t_mdao.mission.initial import initial_states
 
     case = case or prob.case
     thermal = prob.thermal
@@ -189,11 +194,11 @@ def simulate_bdf(prob, case=None):
 def _initialize_thermal(prob, case, thermal, verbose):
     """Seed the states: the first phase at the model's settled steady state of the mission
     start, every later phase, just before it is solved, at the converged end of the phase
-    before it (:func:`~t2t_mdao.initial.seed_from_predecessor`); the fuel states follow the
+    before it (:func:`~t2t_mdao.mission.initial.seed_from_predecessor`); the fuel states follow the
     burn guess of :func:`initialize_mission`."""
     from functools import partial
 
-    from .initial import initial_states, seed_from_predecessor
+    from t2t_mdao.mission.initial import initial_states, seed_from_predecessor
 
     static, x0, node_times = _thermal_start(prob, case, thermal)
     traj = prob.model.traj

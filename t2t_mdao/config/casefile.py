@@ -12,7 +12,7 @@ import math
 import tomllib
 from pathlib import Path
 
-from .errors import UserInputError
+from t2t_mdao.errors import UserInputError
 
 REQUIRED = object()
 

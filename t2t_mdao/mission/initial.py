@@ -18,7 +18,7 @@ The guesses come from the model itself:
    continuous across phases, so that state is on the slow manifold of the phase's start).
    Settling every phase start instead cost 40-50 s per phase and gave no fewer Newton
    iterations;
-3. **march** (``march=True``, minutes; :func:`t2t_mdao.problems.simulate_bdf`): the mission
+3. **march** (``march=True``, minutes; :func:`t2t_mdao.mission.problem.simulate_bdf`): the mission
    flown segment after segment from the settled start with SciPy's stiff BDF method
    (L-stable: it damps the fast modes the collocation cannot), the states sampled at every
    collocation node -- an independent check of the collocation.
@@ -33,7 +33,7 @@ import numpy as np
 import openmdao.api as om
 from scipy.integrate import solve_ivp
 
-from .mission import FUEL_STATES, T2TMissionODE
+from t2t_mdao.mission.ode import FUEL_STATES, T2TMissionODE
 
 #: States held fixed during the settle: they do not have an equilibrium.
 FROZEN_IN_SETTLE = ("m_fuel", "fuel_used_engine", "fuel_used_ipp", "T_tank")
@@ -220,7 +220,8 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, m
     (:func:`settle`); without ``march`` that is all (the later phases are seeded, as they
     are solved, from the converged end of the phase before: :func:`seed_from_predecessor`).
     With ``march=True`` the states at every node come from a stiff BDF simulation of the
-    whole mission from there (exact but slow: minutes; :func:`t2t_mdao.problems.simulate_bdf`).
+    whole mission from there (exact but slow: minutes;
+    :func:`t2t_mdao.mission.problem.simulate_bdf`).
 
     Parameters
     ----------

@@ -4,17 +4,16 @@ import html
 import json
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from t2t_mdao.post.figures import pyplot
 
 DESIGN_KEYS = ("s", "h", "l", "tf", "t")
 
 
 def plot_mass_comparison(results, path, title="Minimum-mass sizing: local vs global"):
     """Bar chart of the local and global optimum mass of every exchanger (log scale)."""
+    plt = pyplot()
     ids = list(results)
     methods = [m for m in ("local", "global") if any(m in results[i] for i in ids)]
     x = np.arange(len(ids))
@@ -37,6 +36,7 @@ def plot_mass_comparison(results, path, title="Minimum-mass sizing: local vs glo
 
 def plot_fin_efficiency_comparison(fixed, variable, path, method="global"):
     """Optimum mass with fixed and with variable fin efficiency, per exchanger."""
+    plt = pyplot()
     ids = [i for i in fixed if i in variable and method in fixed[i] and method in variable[i]]
     x = np.arange(len(ids))
     fig, ax = plt.subplots(figsize=(8, 4.5))

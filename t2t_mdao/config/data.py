@@ -16,8 +16,7 @@ import numpy as np
 from t2t_mdao.components.constants import DEFAULT_DESIGN_PRESSURE
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
 from t2t_mdao.components.properties.fluids import FLUIDS
-
-from .errors import UserInputError
+from t2t_mdao.errors import UserInputError
 
 #: The 11 per-HX sizing variables: five fin dimensions per side (mm) and the core length (m).
 SIZING_VARIABLES = FIN_DIMENSIONS + ("L",)

@@ -17,7 +17,7 @@ one from a parabolic polar plus a transonic drag rise and writes it as data:
   (``cases/baseline.toml``: original lumped exchangers, every thermal system flown) at the
   original model's total fuel, 11,036 kg.
 
-Regenerate the CSV with ``python -m t2t_mdao.drag_polar [path]``.
+Regenerate the CSV with ``python -m t2t_mdao.config.drag_polar [path]``.
 """
 
 import csv
@@ -90,7 +90,8 @@ def read_polar_csv(path):
 
 
 if __name__ == "__main__":
-    out = Path(sys.argv[1]) if len(sys.argv) > 1 else (
-        Path(__file__).resolve().parents[1] / "cases" / "data" / "drag_polar.csv")
+    from t2t_mdao.config.data import data_path
+
+    out = Path(sys.argv[1]) if len(sys.argv) > 1 else data_path("drag_polar.csv")
     write_polar_csv(out)
     print(f"wrote {out}")

@@ -36,11 +36,11 @@ from t2t_mdao.components.hx.transient import (
     resolve_dynamic,
     transient_hx_steady_state,
 )
-
-from .data import SIZING_VARIABLES
-from .errors import UserInputError
-from .hx_sizing import build_hx_sizing_problem, load_sizing_case, run_global
-from .output import atomic_write_json, prepare_out_dir
+from t2t_mdao.config.data import SIZING_VARIABLES
+from t2t_mdao.config.sizing_case import load_sizing_case
+from t2t_mdao.errors import UserInputError
+from t2t_mdao.output import atomic_write_json, prepare_out_dir
+from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, run_global
 
 MODELS = ("transient_osf", "original_lumped")
 #: HXSizing outputs (and the L input) that the rating models read, with units.
@@ -70,7 +70,7 @@ def sized_geometry(dp, design, settings=None, bounds=None):
     dp : DesignPoint
     design : dict
         A ``hx_sizing.json`` design record (``s_cold_mm`` ... ``L_m``) or the 11 variables.
-    settings, bounds : optional, as for :func:`~t2t_mdao.hx_sizing.build_hx_sizing_problem`
+    settings, bounds : optional, as for :func:`~t2t_mdao.studies.hx_sizing.build_hx_sizing_problem`
 
     Returns
     -------
