@@ -245,7 +245,7 @@ def test_steady_state_at_sea_level(equilibria):
 
 
 def test_time_constants_at_equilibrium(equilibria):
-    """Every closed-loop mode is slower than 10 s (NUMERICS.md) and stable."""
+    """Every closed-loop mode is slower than 10 s (docs/numerics.md 2) and stable."""
     for prob in equilibria.values():
         st = aptms_state_info()
         J = prob.compute_totals(of=[st[n]["rate_source"] for n in st], wrt=list(st),

@@ -9,7 +9,8 @@ Correlations
 ------------
 ``manglik_bergles`` (default of the transient model, the same as the sizing)
     ``Nu = j Re Pr**(1/3)`` with the Manglik & Bergles (1995) Colburn factor of
-    :mod:`osf_correlations` (``St Pr**(2/3) = j``), valid laminar through turbulent.
+    :mod:`~t2t_mdao.components.hx.osf_correlations` (``St Pr**(2/3) = j``), valid laminar
+    through turbulent.
 ``gnielinski`` (the original's choice, made smooth)
     * turbulent, Re 2,300-5e4, Pr 0.2-2,000 (Gnielinski 1976):
       ``Nu1 = (f/2)(Re - 1000) Pr / (1 + 12.7 sqrt(f/2)(Pr**(2/3) - 1))`` with the

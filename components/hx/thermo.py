@@ -8,9 +8,11 @@ The exchanger models need enthalpy and entropy *differences* between neighbourin
 
 the entropy generated per unit mass when a stream at ``T_u`` is mixed into a well-mixed
 volume at ``T`` (Gibbs inequality). Subtracting absolute enthalpies and entropies (taken
-relative to 298.15 K by :mod:`fluids`) loses about eight digits when ``T_u - T`` is 1e-6 K,
+relative to 298.15 K by
+:mod:`~t2t_mdao.components.properties.fluids`) loses about eight digits when ``T_u - T`` is 1e-6 K,
 so that a tiny positive ``Phi`` could come out negative. Here ``c_p`` of every fluid of
-:mod:`fluids` is written exactly as a polynomial ``c_p = sum_i b_i theta**i`` in
+:mod:`~t2t_mdao.components.properties.fluids` is written exactly as a polynomial
+``c_p = sum_i b_i theta**i`` in
 ``theta = T / T_REF`` (degree 4 for air, 1 for the liquids, found by sampling ``fluid.cp``
 and verified), which gives closed forms free of cancellation:
 

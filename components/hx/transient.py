@@ -28,7 +28,8 @@ balance closes to round-off, in transients too.
 
 Film coefficients are evaluated with the properties at each cell's inlet temperature
 (the local fluid temperature known when the cell is reached in the march), the operating
-mass flow and the chosen correlation (:mod:`heat_transfer_correlations`). The friction
+mass flow and the chosen correlation (:mod:`~t2t_mdao.components.hx.film_correlations`). The
+friction
 factor of the pressure drop is always Manglik-Bergles (the core geometry), at each cell's
 temperature, with the density at the cell's upstream pressure.
 
@@ -45,7 +46,8 @@ own temperature ``T``; the wall control volume contains the metal and the two fi
 Every term is a product of non-negative factors for *any* state, so ``Sgen >= 0`` at every
 node and time, in transients too; the terms are computed in that sign-definite form (the
 storage terms substituted with the node energy balances, exactly) and
-:mod:`hx_thermo` evaluates ``Phi`` without cancellation. ``Xdot_des = T0 Sgen``.
+:mod:`~t2t_mdao.components.hx.thermo` evaluates ``Phi`` without cancellation.
+``Xdot_des = T0 Sgen``.
 
 Fluid treatment: by default liquids are dynamic (states) and gases quasi-steady (option
 ``dynamic``). At the six sized design points and 10 nodes the air cells' time constants are
@@ -1224,8 +1226,8 @@ def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
 
     Solves ``rates = 0`` for every state with :class:`TransientOSFHXSteady` (Newton on the
     model itself), so the values are the model's own equilibrium: start dymos phases from
-    them (NUMERICS.md: fast states must start at equilibrium). With arrays of operating
-    points it returns the quasi-steady trajectory, the right initial *guess* at every node
+    them (docs/numerics.md section 3: fast states must start at equilibrium). With arrays of
+    operating points it returns the quasi-steady trajectory, the right initial *guess* at every node
     of a phase (see :func:`t2t_mdao.studies.hx_transient.build_single_hx_problem`).
 
     Parameters

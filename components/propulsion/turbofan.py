@@ -35,7 +35,8 @@ weighs f c_p,d / c_p ~ 6 % in the mixture). Enthalpy and entropy are *sensible* 
 relative to 298.15 K and 1 atm; the combustor energy balance carries the fuel's lower heating
 value ``LHV`` (JP-8, 43.2 MJ/kg, the fuel-exergy default of T2T-SPEC 8) times a combustion
 efficiency. The liquid fuel enters at ``T_fuel`` with the JP-8 properties of
-:mod:`.fluids`, so heat the fuel system puts into the fuel comes back to the cycle.
+:mod:`~t2t_mdao.components.properties.fluids`, so heat the fuel system puts into the fuel
+comes back to the cycle.
 
 Off-design physics (component matching, Mattingly, *Elements of Propulsion*, 2nd ed., ch. 8)
 ----------------------------------------------------------------------------------------------
@@ -61,7 +62,7 @@ error, ``B = ln(T4/T4_max)``, ``C = ln(PR/PR_idle)``) has as root the requiremen
 smoothly between idle and maximum: a quasi-steady throttle. A requirement above the maximum
 is not hidden: the delivered thrust is the maximum and ``thrust_shortfall`` reports the
 difference. Spool dynamics (time constants of 1-5 s) are not modelled: they are far below
-the ~100 s collocation segments, which cannot resolve them (shared/spec/NUMERICS.md: model
+the ~100 s collocation segments, which cannot resolve them (docs/numerics.md section 2: model
 such fast states as quasi-steady).
 
 Unknowns per point: ``ln`` of the fan-exit, HPC-exit, LPT-exit and combustor-exit total

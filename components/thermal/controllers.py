@@ -14,7 +14,7 @@ integral settles instead of growing:
 At equilibrium inside the limits ``u = u_raw`` (to ``width exp(-distance/width)``) and so
 ``e = 0``; against a limit, ``u_raw - u = Ki e T_track`` stays bounded. The integral's own
 time constant is ``T_track`` when saturated; the closed-loop time constants depend on the
-plant (see :mod:`.thermal_parameters`).
+plant (see :mod:`~t2t_mdao.components.thermal.parameters`).
 """
 
 import numpy as np
@@ -165,7 +165,7 @@ class SetPoints(om.ExplicitComponent):
     """Set points as functions of mission time: constant, or a smooth (tanh) step.
 
     ``y(t) = y0 + (y1 - y0) 0.5 (1 + tanh((t - t_step)/width))``: C-infinity, so the
-    controllers and the collocation never see a jump (NUMERICS.md).
+    controllers and the collocation never see a jump (docs/numerics.md 3).
 
     Inputs
     ------

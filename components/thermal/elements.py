@@ -12,7 +12,8 @@ One class per kind of physics, reused wherever the physics is the same:
 * :class:`AeroHeating` - heat through the canopy/skin from the boundary layer;
 * :class:`RamAir` - total temperature and recovered pressure of ram air.
 
-Energy is booked with enthalpies (``h(T)`` of :mod:`.thermo`), so every first-law balance
+Energy is booked with enthalpies (``h(T)`` of :mod:`~t2t_mdao.components.properties.media`),
+so every first-law balance
 closes to round-off; every component that dissipates or mixes outputs its entropy generation
 rate ``Sgen`` (W/K, >= 0) for the exergy analysis.
 """

@@ -1,12 +1,12 @@
 """Steady-state (equilibrium) initial values of the thermal states.
 
-NUMERICS.md: GaussLobatto collocation does not damp fast modes, so every state must start
-at a consistent value. :func:`solve_equilibrium` finds the values of chosen states at which
-their rates vanish, for whatever model holds them (the APTMS/FTMS groups with the real or a
-stand-in exchanger model, exchanger wall states included if listed): Newton's method on the
-rates, with the Jacobian from ``prob.compute_totals`` and a backtracking line search. The
-other states (the fuel tank's mass and temperature, which start at their given initial
-values) stay fixed.
+Gauss-Lobatto collocation does not damp fast modes (docs/numerics.md section 3), so every
+state must start at a consistent value. :func:`solve_equilibrium` finds the values of chosen
+states at which their rates vanish, for whatever model holds them (the APTMS/FTMS groups
+with the real or a stand-in exchanger model, exchanger wall states included if listed):
+Newton's method on the rates, with the Jacobian from ``prob.compute_totals`` and a
+backtracking line search. The other states (the fuel tank's mass and temperature, which
+start at their given initial values) stay fixed.
 
 Usage::
 

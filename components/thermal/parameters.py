@@ -10,7 +10,8 @@ A case file overrides any of them with a nested dict, for example::
 
 Unknown names and values of the wrong kind raise ``ValueError`` naming the dotted field.
 
-Time constants (NUMERICS.md: every state slower than ~5-10 s; anything faster is algebraic):
+Time constants (docs/numerics.md section 2: every state slower than ~5-10 s; anything faster
+is algebraic):
 
 ==================  ===========================================  ==================
 state               time constant with the defaults               formula
@@ -226,7 +227,7 @@ class IppParams(_Params):
     P_loss_design: float = 5.0e3
     #: Effective polar inertia of the shaft, kg m**2. A real 300-kW spool has ~0.01 and
     #: settles in ~1 s, faster than any mission segment resolves; 0.5 makes the closed-loop
-    #: speed response ~15 s so that the state is not stiff (NUMERICS.md). Only transients
+    #: speed response ~15 s so that the state is not stiff (docs/numerics.md 2). Only transients
     #: faster than ~30 s are affected.
     J_eff: float = 0.5
     #: Speed set point and limits.

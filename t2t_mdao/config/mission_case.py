@@ -319,7 +319,7 @@ THERMAL_SCHEMA = {
     "hx_dynamics": Field(str, "quasi_steady", choices=("quasi_steady", "transient"),
                          doc="exchanger wall and fluid temperatures: at their steady state at "
                              "every node (their time constants, 0.03-0.4 s, are far below the "
-                             "segments: NUMERICS.md) or as dymos states"),
+                             "segments: docs/numerics.md) or as dymos states"),
     "correlation": Field(str, "manglik_bergles", choices=("manglik_bergles", "gnielinski"),
                          doc="film-coefficient correlation of the transient exchangers"),
     "pumping_efficiency": Field(float, 0.7, lo=0.1, hi=1.0,

@@ -1,7 +1,7 @@
 """The 12-segment transient mission in dymos with the whole T2T model as the ODE.
 
 One dymos phase per mission segment (GaussLobatto, ``solve_segments='forward'``, a Newton
-solver per phase: see ``../shared/spec/NUMERICS.md`` for why), time prescribed, altitude,
+solver per phase: ``docs/numerics.md`` says why), time prescribed, altitude,
 Mach and duty-cycle loads ramping linearly within each segment (built into each phase's
 ODE as options), states linked across phases by connection. Static quantities that every
 phase needs (vehicle data, the heat-exchanger masses and sizes) are trajectory parameters

@@ -4,7 +4,7 @@ The exchanger (any of the six design points, geometry from the global sizing of 
 starts at its design-point steady state and is driven over 600 s by smooth ramps of the hot
 inlet temperature and hot mass flow (C2 "smootherstep" ramps, so that GaussLobatto, which
 does not damp fast modes, sees no steps). The phase is GaussLobatto order 3 with
-``solve_segments='forward'`` and a Newton solver (NUMERICS.md); the collocated solution is
+``solve_segments='forward'`` and a Newton solver (docs/numerics.md); the collocated solution is
 then re-integrated with ``traj.simulate(method='BDF')`` at the same nodes and the outlet
 temperatures compared. Plots: outlet temperatures and duty over time, temperature profiles
 along the exchanger.

@@ -97,7 +97,7 @@ def exergy_summary(prob, case):
 
 
 def mission_summary(prob, case, wall_s):
-    """The ``summary.json`` of a mission run (INTERFACES.md), from a run problem."""
+    """The ``summary.json`` of a mission run (its fields: README, `t2t run`), from a run problem."""
     final = case.segments[-1].name
     engine = float(prob.get_val(f"traj.{final}.timeseries.fuel_used_engine", units="kg")[-1, 0])
     ipp = float(prob.get_val(f"traj.{final}.timeseries.fuel_used_ipp", units="kg")[-1, 0])
