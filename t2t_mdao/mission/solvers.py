@@ -1,9 +1,10 @@
 """Nonlinear-solver pieces of the mission's phases.
 
 A thermal phase is solved by Newton with the ODE's own loops (bleed, offtake, fuel
-temperature, quasi-steady exchangers) converged inside its iterations. Three things keep
+temperature, quasi-steady exchangers) converged inside its iterations. The pieces below keep
 that solve from doing work twice (measured on the first two segments of the integrated
-case, ``benchmarks/mission.py`` prints the whole mission's counts):
+case, ``benchmarks/mission.py`` prints the whole mission's counts) and accept what its
+arithmetic allows:
 
 * :class:`ErrorBackoffLS`, the phase's line search, takes full Newton steps: OpenMDAO's
   ``ArmijoGoldsteinLS`` rejected the full step in half of the iterations (two halvings each)
@@ -223,6 +224,8 @@ class PhaseNewton(om.NewtonSolver):
         #: stopped (see _predict); how often it did (for the tests)
         self._resume = False
         self.resumed = 0
+        #: the last solve ended at the round-off floor (see report_failure)
+        self._floor_stop = False
 
     def _single_iteration(self):
         # om.NewtonSolver evaluates the model after every iteration. When the line search
@@ -286,14 +289,17 @@ class PhaseNewton(om.NewtonSolver):
             return (norm if norm != 0.0 else 1.0), norm
         return super()._iter_initialize()
 
-    def _at_round_off_floor(self):
-        """True when the solve just failed by a stall at or below ``floor_atol`` (a stall
-        ends the iterations before ``maxiter``; a non-finite norm is never a floor)."""
-        if self.floor_atol is None or self._system().under_complex_step:
-            return False
-        norm = self._iter_get_norm()
-        return (bool(np.isfinite(norm)) and norm <= self.floor_atol
-                and self._iter_count < self.options["maxiter"])
+    def report_failure(self, msg):
+        # called once the iterations have ended without an exception (the residuals are
+        # those of the last iterate): before maxiter with a finite norm means a stall, at or
+        # below floor_atol the round-off floor, which is convergence
+        if (self.floor_atol is not None and not self._system().under_complex_step
+                and self._iter_count < self.options["maxiter"]):
+            norm = self._iter_get_norm()
+            if np.isfinite(norm) and norm <= self.floor_atol:
+                self._floor_stop = True
+                return
+        super().report_failure(msg)
 
     def solve(self):
         self._residuals_current = self._resume = False
@@ -306,13 +312,10 @@ class PhaseNewton(om.NewtonSolver):
         try:
             if self.predictor is not None and not self._system().under_complex_step:
                 iterations = self._predict()
-            try:
-                super().solve()
-            except om.AnalysisError:
-                if not self._at_round_off_floor():
-                    raise
-                if self.log is not None:
-                    self.log.floor_stops += 1
+            self._floor_stop = False
+            super().solve()
+            if self._floor_stop and self.log is not None:
+                self.log.floor_stops += 1
             iterations += self._iter_count
             converged = True
         finally:
