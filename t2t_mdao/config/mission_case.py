@@ -17,6 +17,40 @@ from t2t_mdao.errors import UserInputError
 
 FT = 0.3048  # m per ft
 
+#: Case-file schema of the ``[thermal]`` section.
+THERMAL_SCHEMA = {
+    "enabled": Field(bool, False, doc="fly the APTMS, FTMS and the six exchangers"),
+    "cooling_air": Field(str, "ram", choices=("ram", "fan_bleed"),
+                         doc="source of the HX 1-3 and VCS cooling air"),
+    "ipp_electrical_share": Field(float, 0.8, lo=0.0, hi=1.0,
+                                  doc="share of the electrical demand the IPP generator supplies"),
+    "ipp_loads": Field(str, "all", choices=("duty", "all"),
+                       doc="loads the IPP generator shares: the duty cycles, or also the "
+                           "thermal systems' pumps, fans and VCS"),
+    "ipp_generator_rating_W": Field(float, 8.0e5, lo=1.0e4, hi=5.0e6,
+                                    doc="electrical rating of the IPP starter-generator: its "
+                                        "share is capped there (smoothly), the engines "
+                                        "supply the rest"),
+    "n_axial": Field(int, 6, lo=1, hi=40, doc="axial nodes of each transient exchanger"),
+    "hx_dynamics": Field(str, "quasi_steady", choices=("quasi_steady", "transient"),
+                         doc="exchanger wall and fluid temperatures: at their steady state at "
+                             "every node (their time constants, 0.03-0.4 s, are far below the "
+                             "segments: docs/numerics.md) or as dymos states"),
+    "correlation": Field(str, "manglik_bergles", choices=("manglik_bergles", "gnielinski"),
+                         doc="film-coefficient correlation of the transient exchangers"),
+    "pumping_efficiency": Field(float, 0.7, lo=0.1, hi=1.0,
+                                doc="fans and pumps that push the streams through the exchangers"),
+    "models": Field(dict, {}, doc="per-HX model overrides, e.g. { \"4\" = \"original_lumped\" }"),
+    "bleed_T_max_K": Field(float, 450.0, lo=300.0, hi=900.0,
+                           doc="precooler outlet limit of the HPC bleed"),
+    "bleed_P_max_Pa": Field(float, 3.5e5, lo=1.5e5, hi=3.0e6,
+                            doc="PRSOV regulated pressure of the HPC bleed"),
+    "T_tank_initial_K": Field(float, 0.0, lo=0.0, hi=420.0,
+                              doc="initial fuel temperature; 0 = ambient at the mission start"),
+    "parameters": Field(dict, {}, doc="overrides of the APTMS/FTMS parameters "
+                                      "(components/thermal/parameters.py)"),
+}
+
 #: Schema of a mission case (sections and fields; every default is documented here once).
 MISSION_SCHEMA = {
     "case": {
@@ -105,6 +139,7 @@ MISSION_SCHEMA = {
                                    doc="predictor iterations before it is given up (the "
                                        "phase then solved nested from its seeds)"),
     },
+    "thermal": THERMAL_SCHEMA,
 }
 
 PROFILE_COLUMNS = ("segment", "description", "duration_s", "mach_start", "mach_end",
@@ -299,40 +334,3 @@ def load_mission_case(case):
 
 #: Sections other modules validate themselves: name -> the module that does.
 EXTRA_SECTIONS = {"optimize": "t2t_mdao.studies.optimize (OPTIMIZE_SCHEMA)"}
-
-
-#: Case-file schema of the ``[thermal]`` section.
-THERMAL_SCHEMA = {
-    "enabled": Field(bool, False, doc="fly the APTMS, FTMS and the six exchangers"),
-    "cooling_air": Field(str, "ram", choices=("ram", "fan_bleed"),
-                         doc="source of the HX 1-3 and VCS cooling air"),
-    "ipp_electrical_share": Field(float, 0.8, lo=0.0, hi=1.0,
-                                  doc="share of the electrical demand the IPP generator supplies"),
-    "ipp_loads": Field(str, "all", choices=("duty", "all"),
-                       doc="loads the IPP generator shares: the duty cycles, or also the "
-                           "thermal systems' pumps, fans and VCS"),
-    "ipp_generator_rating_W": Field(float, 8.0e5, lo=1.0e4, hi=5.0e6,
-                                    doc="electrical rating of the IPP starter-generator: its "
-                                        "share is capped there (smoothly), the engines "
-                                        "supply the rest"),
-    "n_axial": Field(int, 6, lo=1, hi=40, doc="axial nodes of each transient exchanger"),
-    "hx_dynamics": Field(str, "quasi_steady", choices=("quasi_steady", "transient"),
-                         doc="exchanger wall and fluid temperatures: at their steady state at "
-                             "every node (their time constants, 0.03-0.4 s, are far below the "
-                             "segments: docs/numerics.md) or as dymos states"),
-    "correlation": Field(str, "manglik_bergles", choices=("manglik_bergles", "gnielinski"),
-                         doc="film-coefficient correlation of the transient exchangers"),
-    "pumping_efficiency": Field(float, 0.7, lo=0.1, hi=1.0,
-                                doc="fans and pumps that push the streams through the exchangers"),
-    "models": Field(dict, {}, doc="per-HX model overrides, e.g. { \"4\" = \"original_lumped\" }"),
-    "bleed_T_max_K": Field(float, 450.0, lo=300.0, hi=900.0,
-                           doc="precooler outlet limit of the HPC bleed"),
-    "bleed_P_max_Pa": Field(float, 3.5e5, lo=1.5e5, hi=3.0e6,
-                            doc="PRSOV regulated pressure of the HPC bleed"),
-    "T_tank_initial_K": Field(float, 0.0, lo=0.0, hi=420.0,
-                              doc="initial fuel temperature; 0 = ambient at the mission start"),
-    "parameters": Field(dict, {}, doc="overrides of the APTMS/FTMS parameters "
-                                      "(components/thermal/parameters.py)"),
-}
-
-MISSION_SCHEMA["thermal"] = THERMAL_SCHEMA
