@@ -77,10 +77,10 @@ reused when only the thrust requirement changed (the usual case in a mission New
 Option ``limits=False`` skips the maximum and idle points (about three times faster) when
 ``thrust_max``/``thrust_idle`` are not needed.
 
-Validation (tests/test_turbofan_pycycle.py): pyCycle 4.4 with CEA thermochemistry, the same
-cycle and constant-efficiency/choked-turbine maps: thrust within 1.4 %, TSFC within 0.6 %
-at sea-level static, M0.8/35 kft and M0.5/20 kft, and the fuel cost of fan bleed, HPC bleed
-and HP offtake within 0.3 %.
+Validation (tests/components/propulsion/test_turbofan_pycycle.py): pyCycle 4.4 with CEA
+thermochemistry, the same cycle and constant-efficiency/choked-turbine maps: thrust within
+1.4 %, TSFC within 0.6 % at sea-level static, M0.8/35 kft and M0.5/20 kft, and the fuel cost
+of fan bleed, HPC bleed and HP offtake within 0.3 %.
 
 Derivatives are exact: every quantity is carried with its gradient (forward-mode
 differentiation, :class:`Jet`) and the implicit solves are differentiated with the

@@ -28,7 +28,8 @@ controller xi_*     integral times 25-2,000 s, tracking >= 20 s   Kp/Ki, T_track
 
 Measured at the test equilibria (eigenvalues of d(rates)/d(states), stand-in exchangers):
 APTMS closed-loop modes 22-470 s at 35 kft/M 0.8 and 25-150 s at sea level/M 0.45; FTMS
-(tank excluded) 14-50 s. tests/test_aptms.py and tests/test_ftms.py assert > 10 s.
+(tank excluded) 14-50 s. tests/components/thermal/test_aptms.py and test_ftms.py assert
+> 10 s.
 """
 
 import dataclasses

@@ -34,7 +34,7 @@ arithmetic allows:
   One that converges within its nested iterations (a warm start, an optimizer's next
   iterate) hands over its last iterate as it is: the corrector continues from there without
   re-solving the loops, so a warm phase costs what the nested solve alone costs: the same
-  iterates and the same evaluations (``tests/test_solvers.py``), one re-solve of the loops
+  iterates and the same evaluations (``tests/mission/test_solvers.py``), one re-solve of the loops
   and one phase evaluation fewer than a hand-over from the predictor.
   On the two segments: 182 evaluations of each exchanger before the three changes, 112 with
   the two line searches, 84 with the predictor as well; the same fuel to 1e-11.

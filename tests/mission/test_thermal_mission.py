@@ -17,8 +17,6 @@ import json
 
 import numpy as np
 import pytest
-from test_aptms import _balances as aptms_balances
-from test_ftms import _balances as ftms_balances
 
 from t2t_mdao.config.casefile import read_toml
 from t2t_mdao.config.data import cases_dir
@@ -26,6 +24,8 @@ from t2t_mdao.config.mission_case import load_mission_case
 from t2t_mdao.mission.problem import build_mission_problem, initialize_mission, simulate_bdf
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.studies.run import run_case
+
+from thermal_balances import aptms_balances, ftms_balances
 
 SHORT_SEGMENTS = 2
 

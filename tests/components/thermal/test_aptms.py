@@ -33,6 +33,7 @@ from t2t_mdao.components.thermal.equilibrium import solve_equilibrium
 from t2t_mdao.components.thermal.parameters import AptmsParameters
 
 from helpers import component_problem as _problem
+from thermal_balances import aptms_balances as _balances
 from thermal_standins import closed_loop
 
 NN = 4
@@ -253,47 +254,6 @@ def test_time_constants_at_equilibrium(equilibria):
         ev = np.linalg.eigvals(J)
         assert np.all(ev.real < 0.0)
         assert np.min(-1.0 / ev.real) > 10.0
-
-
-def _balances(prob):
-    """Residuals (relative) of every APTMS energy balance, per node."""
-    p = AptmsParameters()
-    pao = get_medium("pao")
-    v = lambda n: prob.get_val(n)
-    res = {}
-    # LCA loop: stored + Q_hx1 (PAO side) = Q_LCA
-    T = v("T_lca")
-    Wp = v("hx1_mdot")[:, 1]
-    Q1 = Wp * (pao.h(v("hx1_T_in")[:, 1])[0] - pao.h(v("hx1_T_out")[:, 1])[0])
-    stored = (p.lca.pao_mass * pao.h(T)[1] + p.lca.metal_heat_capacity) * v("T_lca_rate")
-    res["lca"] = (stored + Q1 - v("Q_LCA")) / v("Q_LCA")
-    # air cycle (HPC bleed in -> conditioned air out): h drop = HX2 + HX3 hot-side duty + net
-    # shaft work of the two wheels
-    Wa = v("W_acm")
-    q2 = Wa * (AIR.h(v("hx2_T_in")[:, 1])[0] - AIR.h(v("hx2_T_out")[:, 1])[0])
-    q3 = Wa * (AIR.h(v("hx3_T_in")[:, 1])[0] - AIR.h(v("hx3_T_out")[:, 1])[0])
-    drop = Wa * (AIR.h(v("T_hpc"))[0] - AIR.h(v("T_turbine_exit"))[0])
-    res["air_cycle"] = (drop - q2 - q3 - v("P_cooling_turbine") + v("P_compressor")) / drop
-    # IPP: fuel + bleed enthalpy in = exhaust enthalpy + power-turbine work
-    Wf, Wi = v("W_fuel_ipp"), v("W_ipp_air")
-    ein = Wi * AIR.h(v("T_hpc"))[0] + Wf * p.ipp.eta_burner * LHV_JP8
-    eout = (Wi + Wf) * GAS.h(v("T_ipp_exhaust"))[0] + v("P_power_turbine")
-    res["ipp"] = (ein - eout) / v("P_power_turbine")
-    # shaft: J w dw/dt = sum of powers
-    w = v("N_ipp") * np.pi / 30.0
-    net = v("P_cooling_turbine") + v("P_power_turbine") - v("P_compressor") - v("P_ipp_load") \
-        - v("P_shaft_loss")
-    res["shaft"] = (p.ipp.J_eff * w * v("N_ipp_rate") * np.pi / 30.0 - net) / v("P_power_turbine")
-    # cockpit and ACA: stored = loads - heat carried by the air
-    Wc = v("W_trim") + p.cabin.cockpit_fraction * p.air_cycle.W_acm
-    ck = p.cabin.cockpit_heat_capacity * v("T_cockpit_rate") - (
-        v("Q_cockpit") + v("Q_aero") - Wc * (AIR.h(v("T_cockpit"))[0]
-                                             - AIR.h(v("T_cockpit_supply"))[0]))
-    res["cockpit"] = ck / v("Q_cockpit")
-    aca = p.aca.heat_capacity * v("T_aca_rate") - (
-        v("Q_ACA") - v("W_aca") * (AIR.h(v("T_aca_exit"))[0] - AIR.h(v("T_turbine_exit"))[0]))
-    res["aca"] = aca / v("Q_ACA")
-    return res
 
 
 def test_energy_balances_close_at_every_node_off_equilibrium():

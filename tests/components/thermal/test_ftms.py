@@ -19,6 +19,7 @@ from t2t_mdao.components.thermal.ftms import (
 from t2t_mdao.components.thermal.parameters import FtmsParameters, VcsParams
 
 from helpers import component_problem as _problem
+from thermal_balances import ftms_balances as _balances
 from thermal_standins import closed_loop
 
 NN = 4
@@ -103,30 +104,6 @@ def equilibria():
 
 def _v(prob, n):
     return prob.get_val(n).ravel()
-
-
-def _balances(prob):
-    """Relative residuals of the three loop energy balances, per node."""
-    p = FtmsParameters()
-    v = prob.get_val
-    q4, q5, q6 = (v(f"hx{i}_model.Q") for i in (4, 5, 6))
-    res = {}
-    # FTMS PAO: stored = PTMSC + HX4 (fuel to PAO) - HX5 (PAO to ram air)
-    T = v("T_ftms_pao")
-    st = (p.pao.pao_mass * PAO.h(T)[1] + p.pao.metal_heat_capacity) * v("T_ftms_pao_rate")
-    res["ftms_pao"] = (st - (v("Q_PTMSC") + q4 - q5)) / v("Q_PTMSC")
-    # engine PAO: stored = bearings - HX6
-    T = v("T_eftms_pao")
-    st = (p.eftms.pao_mass * PAO.h(T)[1] + p.eftms.metal_heat_capacity) * v("T_eftms_pao_rate")
-    res["eftms_pao"] = (st - (v("Q_bearing") - q6)) / v("Q_bearing")
-    # fuel (tank + line): d(m h)/dt + burn h_feed = pump + loads + HX6 - HX4 - VCS + wall
-    Tt = v("T_tank")
-    dmh = v("m_fuel") * JP8.h(Tt)[1] * v("T_tank_rate") + JP8.h(Tt)[0] * v("m_fuel_rate_tank")
-    out = v("W_burn") * JP8.h(v("T_fuel_feed"))[0]
-    inn = (v("P_pump_elec") + v("Q_actuator") + v("Q_generator") + v("Q_FADEC") + q6 - q4
-           - v("Q_vcs") + v("Q_tank_wall"))
-    res["fuel"] = (dmh + out - inn) / v("Q_generator")
-    return res
 
 
 def test_energy_balances_close_at_every_node_off_equilibrium():
