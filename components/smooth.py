@@ -1,4 +1,4 @@
-"""Smooth, complex-step-safe elementary functions (a smooth ``max``, clip and step).
+"""Smooth, complex-step-safe elementary functions: smooth max, clip, step, floor and cap.
 
 Every function is vectorized, returns its value together with its analytic derivative, and
 is complex-step safe (no ``abs``, ``max`` or branches on values; ``np.where`` only on the
@@ -46,3 +46,34 @@ def smooth_step(t, t_step, width):
     """``0.5 (1 + tanh((t - t_step)/width))`` and its derivative (a C-infinity step)."""
     th = np.tanh((t - t_step) / width)
     return 0.5 * (1.0 + th), 0.5 * (1.0 - th**2) / width
+
+
+def smooth_floor(x, floor, p):
+    """``(x^p + floor^p)^(1/p)`` for x >= 0 (a smooth ``max(x, floor)`` from above, the
+    p-norm), and its derivative."""
+    s = x**p + floor**p
+    val = s ** (1.0 / p)
+    return val, x ** (p - 1.0) * s ** (1.0 / p - 1.0)
+
+
+def smooth_cap(x, cap, p):
+    """Smooth ``min(x, cap)`` for x, cap > 0: ``x / (1 + (x/cap)^p)^(1/p)``, and its
+    derivatives with respect to x and cap.
+
+    It tends to ``cap`` for ``x >> cap``; with p = 8 it differs from x by 2e-6 relative at
+    ``x = cap/4``.
+    """
+    r = (x / cap) ** p
+    s = 1.0 + r
+    val = x * s ** (-1.0 / p)
+    dx = s ** (-1.0 / p) - r * s ** (-1.0 / p - 1.0)
+    dcap = r * s ** (-1.0 / p - 1.0) * x / cap
+    return val, dx, dcap
+
+
+def hyperbolic_max(a, b, width):
+    """``0.5 (a + b + sqrt((a - b)^2 + w^2))`` (above ``max(a, b)`` by at most ``w/2``) and
+    its derivatives with respect to a and b."""
+    d = a - b
+    r = np.sqrt(d * d + width * width)
+    return 0.5 * (a + b + r), 0.5 * (1.0 + d / r), 0.5 * (1.0 - d / r)

@@ -349,12 +349,12 @@ def jsqrt(x):
     return Jet(v, _dmul(x.d, 0.5 / v))
 
 
-def smooth_min(a, b, eps):
+def hyperbolic_min(a, b, eps):
     """``(a + b - sqrt((a - b)**2 + eps**2)) / 2``: below min(a, b) by at most eps/2."""
     return 0.5 * (a + b - jsqrt((a - b) * (a - b) + eps * eps))
 
 
-def smooth_max(a, b, eps):
+def hyperbolic_max(a, b, eps):
     """``(a + b + sqrt((a - b)**2 + eps**2)) / 2``: above max(a, b) by at most eps/2."""
     return 0.5 * (a + b + jsqrt((a - b) * (a - b) + eps * eps))
 
@@ -607,7 +607,7 @@ def _r_throat(T, ht, phit, f, lnpr, eps):
     g = Gas(T, f)
     a = 0.5 * jlog(g.cp * g.R * T / ((g.cp - g.R) * 2.0 * (ht - g.h)))
     b = lnpr - (phit - g.phi) / g.R
-    return smooth_min(a, b, eps)
+    return hyperbolic_min(a, b, eps)
 
 
 #: Inner states, in the order of the outer unknowns 5.. of the warm (flat) Newton system.
@@ -1147,10 +1147,10 @@ class _Batch:
         A = (key["Fn"] - F_req) / p.thrust_design
         # B and C weighted 10x so that, away from the limits, the smooth clip moves the
         # matched thrust by less than eps^2 F_design / (40 |B|) (< 0.05 N at 95 % throttle)
-        G = smooth_max(smooth_min(A, 10.0 * C, self.eps), 10.0 * B, self.eps)
+        G = hyperbolic_max(hyperbolic_min(A, 10.0 * C, self.eps), 10.0 * B, self.eps)
         # idle, or the maximum point where holding the idle HPC pressure ratio would need
         # more than T4_max (large offtake at high altitude)
-        I = smooth_max(10.0 * C, 10.0 * B, self.eps)
+        I = hyperbolic_max(10.0 * C, 10.0 * B, self.eps)
         return self.m[0] * B + self.m[1] * I + self.m[2] * G
 
     def evaluate(self, x):
@@ -1463,11 +1463,11 @@ def evaluate_turbofan(inputs, design=None, derivatives=True, warm=None, maxiter=
     if limits:
         res_j.update(
             thrust_max=Fmax, thrust_idle=Fidle,
-            thrust_shortfall=smooth_max(Freq - Fmax, zero, w),
-            thrust_excess=smooth_max(Fidle - Freq, zero, w),
+            thrust_shortfall=hyperbolic_max(Freq - Fmax, zero, w),
+            thrust_excess=hyperbolic_max(Fidle - Freq, zero, w),
             throttle=(F - Fidle) / (Fmax - Fidle))
     else:
-        res_j["thrust_shortfall"] = smooth_max(Freq - F, zero, w / 50.0)
+        res_j["thrust_shortfall"] = hyperbolic_max(Freq - F, zero, w / 50.0)
     values = {k: np.asarray(v.v) for k, v in res_j.items()}
     if not derivatives:
         return values, None

@@ -18,16 +18,10 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.properties.fluids import get_fluid
+from t2t_mdao.components.smooth import smooth_cap
 
-
-def smooth_min(x, c, p=12.0):
-    """``x / (1 + (x/c)^p)^(1/p)`` and d/dx, d/dc (x, c > 0)."""
-    r = (x / c) ** p
-    s = 1.0 + r
-    val = x * s ** (-1.0 / p)
-    dx = s ** (-1.0 / p) - r * s ** (-1.0 / p - 1.0)
-    dc = r * s ** (-1.0 / p - 1.0) * x / c
-    return val, dx, dc
+#: Exponent of the smooth caps at the precooler and PRSOV limits.
+CAP_P = 12.0
 
 
 class BleedConditioning(om.ExplicitComponent):
@@ -82,8 +76,8 @@ class BleedConditioning(om.ExplicitComponent):
     def _eval(self, inputs):
         air = get_fluid("air")
         T3, P3, W, Ta = (inputs[n] for n in ("T_hpc_exit", "P_hpc_exit", "W_bleed", "T_amb"))
-        Tb, dTb, _ = smooth_min(T3, self.options["T_max"])
-        Pb, dPb, _ = smooth_min(P3, self.options["P_max"])
+        Tb, dTb, _ = smooth_cap(T3, self.options["T_max"], CAP_P)
+        Pb, dPb, _ = smooth_cap(P3, self.options["P_max"], CAP_P)
         h3, cp3 = air.enthalpy(T3)
         hb, cpb = air.enthalpy(Tb)
         s3, ds3T, ds3P = air.entropy(T3, P3)

@@ -4,6 +4,7 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.properties.fluids import get_fluid
+from t2t_mdao.components.smooth import hyperbolic_max, softplus
 
 
 class SystemsDrag(om.ExplicitComponent):
@@ -170,20 +171,6 @@ class PumpingPower(om.ExplicitComponent):
             partials["P_pumping", "P_amb"] = np.sum(d["P_amb"], axis=1)
 
 
-def _softplus(x, width):
-    """``width ln(1 + exp(x/width))`` and its derivative (complex-safe, no overflow)."""
-    from t2t_mdao.components.smooth import softplus
-
-    return softplus(x, width)
-
-
-def smooth_max2(a, b, width):
-    """``0.5 (a + b + sqrt((a - b)^2 + w^2))`` and its derivatives with respect to a and b."""
-    d = a - b
-    r = np.sqrt(d * d + width * width)
-    return 0.5 * (a + b + r), 0.5 * (1.0 + d / r), 0.5 * (1.0 - d / r)
-
-
 class CoolingAirFan(om.ExplicitComponent):
     """Inlet pressure of an exchanger's overboard cooling-air side, boosted by its fan.
 
@@ -233,10 +220,10 @@ class CoolingAirFan(om.ExplicitComponent):
         Pa = inputs["P_amb"]
         # C >= 0 physically; a solver iterate may not be: floor it smoothly (1e6 Pa**2 wide,
         # i.e. a 10 Pa drop at 100 kPa)
-        C, dC = _softplus(inputs["dP_P_in"][:, 0], 1.0e6)
+        C, dC = softplus(inputs["dP_P_in"][:, 0], 1.0e6)
         root = np.sqrt(Pa * Pa + 4.0 * C)
         need = 0.5 * (Pa + root)
-        val, da, db = smooth_max2(inputs["P_port"][:, 0], need, self._WIDTH)
+        val, da, db = hyperbolic_max(inputs["P_port"][:, 0], need, self._WIDTH)
         return val, da, db, 0.5 * (1.0 + Pa / root), dC / root
 
     def compute(self, inputs, outputs):

@@ -16,24 +16,12 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import G0
+from t2t_mdao.components.smooth import smooth_cap, smooth_floor
 
-
-def smooth_floor(x, floor, p=4.0):
-    """``(x^p + floor^p)^(1/p)`` for x >= 0, and its derivative."""
-    s = x**p + floor**p
-    val = s ** (1.0 / p)
-    return val, x ** (p - 1.0) * s ** (1.0 / p - 1.0)
-
-
-def smooth_cap(x, cap, p=8.0):
-    """Smooth ``min(x, cap)`` for x >= 0: ``x / (1 + (x/cap)^p)^(1/p)``, and its derivative.
-
-    With p = 8 it differs from x by 2e-6 relative at x = cap/4 and tends to cap for x >> cap.
-    """
-    r = (x / cap) ** p
-    s = 1.0 + r
-    val = x * s ** (-1.0 / p)
-    return val, s ** (-1.0 / p) - r * s ** (-1.0 / p - 1.0)
+#: Exponent of the Mach floor ``(M^p + M_f^p)^(1/p)`` (0.02 % above M at M = 0.3).
+MACH_FLOOR_P = 4.0
+#: Exponent of the smooth cap of the lift coefficient at ``CL_max``.
+CL_CAP_P = 8.0
 
 
 class FlightCondition(om.ExplicitComponent):
@@ -93,7 +81,7 @@ class FlightCondition(om.ExplicitComponent):
                               rows=ar, cols=ar)
 
     def compute(self, inputs, outputs):
-        m_eff, _ = smooth_floor(inputs["mach"], self.options["mach_floor"])
+        m_eff, _ = smooth_floor(inputs["mach"], self.options["mach_floor"], MACH_FLOOR_P)
         V = m_eff * inputs["sos"]
         outputs["mach_aero"] = m_eff
         outputs["V"] = V
@@ -103,7 +91,7 @@ class FlightCondition(om.ExplicitComponent):
                              + inputs["mach"] * inputs["dsos_dh"] * inputs["h_rate"])
 
     def compute_partials(self, inputs, partials):
-        m_eff, dm = smooth_floor(inputs["mach"], self.options["mach_floor"])
+        m_eff, dm = smooth_floor(inputs["mach"], self.options["mach_floor"], MACH_FLOOR_P)
         a, rho, hr = inputs["sos"], inputs["rho"], inputs["h_rate"]
         V = m_eff * a
         partials["mach_aero", "mach"] = dm
@@ -203,7 +191,7 @@ class LiftCoefficient(om.ExplicitComponent):
         m, q, g, S = inputs["mass"], inputs["q"], inputs["gamma"], inputs["S_ref"]
         cl = m * G0 * np.cos(g) / (q * S)
         cap = self.options["CL_max"]
-        val, dval = smooth_cap(cl, cap)
+        val, dval, _ = smooth_cap(cl, cap, CL_CAP_P)
         return cl, val, dval
 
     def compute(self, inputs, outputs):

@@ -5,14 +5,15 @@ import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from t2t_mdao.components.constants import G0
+from t2t_mdao.components.smooth import smooth_cap, smooth_floor
 from t2t_mdao.components.vehicle.air_vehicle import (
+    CL_CAP_P,
+    MACH_FLOOR_P,
     AirVehicle,
     DragExergyDestruction,
     FlightCondition,
     LiftCoefficient,
     ThrustRequired,
-    smooth_cap,
-    smooth_floor,
 )
 from t2t_mdao.config.data import data_path
 from t2t_mdao.config.drag_polar import CL_GRID, MACH_GRID, generic_polar, read_polar_csv
@@ -27,10 +28,10 @@ def _partials_ok(prob, tol=1e-9):
 
 
 def test_smooth_floor_and_cap():
-    v, d = smooth_floor(np.array([0.0, 0.3, 0.8]), 0.05)
+    v, d = smooth_floor(np.array([0.0, 0.3, 0.8]), 0.05, MACH_FLOOR_P)
     assert_near_equal(v[0], 0.05, 1e-14)
     assert abs(v[1] / 0.3 - 1) < 2e-4 and abs(v[2] / 0.8 - 1) < 5e-6
-    v, d = smooth_cap(np.array([0.25, 50.0]), 1.0)
+    v, d, _ = smooth_cap(np.array([0.25, 50.0]), 1.0, CL_CAP_P)
     assert abs(v[0] / 0.25 - 1) < 3e-6 and abs(v[1] - 1.0) < 1e-12
 
 
