@@ -5,6 +5,8 @@ import json
 import openmdao.api as om
 
 from t2t_mdao.config.data import cases_dir, read_design_points
+from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
 
 #: The shipped per-HX global optima (``t2t size-hx --method global``, seed 0), the
 #: exchangers of every thermal case; ``test_hx_sizing_study`` checks that a fresh global
@@ -34,3 +36,14 @@ def component_problem(comp, **values):
         prob.set_val(k, v)
     prob.run_model()
     return prob
+
+
+def solved_mission(data):
+    """The mission problem of case ``data`` (a mapping), set up, seeded and solved; returns
+    ``(prob, case)``."""
+    case = load_mission_case(data)
+    prob = build_mission_problem(case)
+    prob.setup()
+    initialize_mission(prob, case)
+    prob.run_model()
+    return prob, case

@@ -79,3 +79,13 @@ def ftms_balances(prob):
            - v("Q_vcs") + v("Q_tank_wall"))
     res["fuel"] = (dmh + out - inn) / v("Q_generator")
     return res
+
+
+def assert_entropy_sources(prob, sources):
+    """The promoted ``Sgen_*`` outputs of ``prob`` are exactly ``sources`` (the exergy
+    bookkeeping lists every entropy source of the subsystem), and none is negative."""
+    outputs = prob.model.list_outputs(prom_name=True, out_stream=None)
+    promoted = {meta["prom_name"] for _, meta in outputs if meta["prom_name"].startswith("Sgen_")}
+    assert promoted == set(sources), promoted ^ set(sources)
+    for s in sources:
+        assert np.all(prob.get_val(s) >= -1e-9), s

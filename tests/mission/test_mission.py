@@ -19,8 +19,9 @@ import pytest
 from t2t_mdao.config.casefile import read_toml
 from t2t_mdao.config.data import cases_dir
 from t2t_mdao.config.mission_case import load_mission_case
-from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
 from t2t_mdao.studies.run import run_case
+
+from helpers import solved_mission
 
 CASE = cases_dir() / "mission.toml"
 SHORT_SEGMENTS = 3
@@ -31,12 +32,7 @@ def _solved(overrides=None, segments=0):
     data["mission"]["segments"] = segments
     for section, values in (overrides or {}).items():
         data.setdefault(section, {}).update(values)
-    case = load_mission_case(data)
-    prob = build_mission_problem(case)
-    prob.setup()
-    initialize_mission(prob, case)
-    prob.run_model()
-    return prob, case
+    return solved_mission(data)
 
 
 def _fuel(prob, case):

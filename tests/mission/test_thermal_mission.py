@@ -20,11 +20,11 @@ import pytest
 
 from t2t_mdao.config.casefile import read_toml
 from t2t_mdao.config.data import cases_dir
-from t2t_mdao.config.mission_case import load_mission_case
-from t2t_mdao.mission.problem import build_mission_problem, initialize_mission, simulate_bdf
+from t2t_mdao.mission.problem import simulate_bdf
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.studies.run import run_case
 
+from helpers import solved_mission
 from thermal_balances import aptms_balances, ftms_balances
 
 SHORT_SEGMENTS = 2
@@ -39,19 +39,10 @@ def short_case_data(case="integrated.toml", **sections):
     return data
 
 
-def _solve(data):
-    case = load_mission_case(data)
-    prob = build_mission_problem(case)
-    prob.setup()
-    initialize_mission(prob, case)
-    prob.run_model()
-    return prob, case
-
-
 @pytest.fixture(scope="module", params=["transient_osf", "original_lumped"])
 def short_mission(request):
     data = short_case_data(hx={"model": request.param})
-    return _solve(data)
+    return solved_mission(data)
 
 
 class _NodeValues:
@@ -240,7 +231,7 @@ def test_collocation_matches_bdf_simulation(short_mission):
 def test_grid_convergence(short_mission):
     prob, case = short_mission
     m = case.data["mission"]
-    fine, fcase = _solve(short_case_data(hx={"model": case.data["hx"]["model"]},
+    fine, fcase = solved_mission(short_case_data(hx={"model": case.data["hx"]["model"]},
                                          mission={"segment_length_s": 0.5 * m["segment_length_s"],
                                                   "min_segments": 2 * m["min_segments"]}))
     assert abs(_final_fuel(fine, fcase) - _final_fuel(prob, case)) < 1e-3 * _final_fuel(prob, case)
@@ -257,7 +248,7 @@ def test_total_derivatives_wrt_the_18_hx_variables():
     # perturbed Newton solves reach the 1e-9 tolerance the finite differences need
     data = short_case_data(solver={"newton_atol": 1e-9, "newton_rtol": 1e-12},
                            mission={"segment_length_s": 100.0})
-    prob, case = _solve(data)
+    prob, case = solved_mission(data)
     final = f"traj.{case.segments[-1].name}.timeseries.fuel_used_engine"
     of = [final, "limits.T_fuel_feed.max", "exergy.X_des_total"]
     wrt = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]

@@ -34,6 +34,7 @@ from t2t_mdao.components.thermal.parameters import AptmsParameters
 
 from helpers import component_problem as _problem
 from thermal_balances import aptms_balances as _balances
+from thermal_balances import assert_entropy_sources
 from thermal_standins import closed_loop
 
 NN = 4
@@ -273,11 +274,7 @@ def test_energy_balances_close_at_every_node_off_equilibrium():
         assert np.max(np.abs(r)) < 1e-9, name
     # entropy generation of every component is positive (or zero for a reservoir in balance)
     # the exergy bookkeeping lists every entropy source of the subsystem
-    outputs = prob.model.list_outputs(prom_name=True, out_stream=None)
-    promoted = {meta["prom_name"] for _, meta in outputs if meta["prom_name"].startswith("Sgen_")}
-    assert promoted == set(APTMS_ENTROPY_SOURCES), promoted ^ set(APTMS_ENTROPY_SOURCES)
-    for s in APTMS_ENTROPY_SOURCES:
-        assert np.all(prob.get_val(s) >= -1e-9), s
+    assert_entropy_sources(prob, APTMS_ENTROPY_SOURCES)
     # the ACA set point follows its smooth step
     sp = prob.get_val("T_aca_set")
     assert sp[0] > 304.99 and sp[3] < 300.01 and 300.0 < sp[2] < sp[1] < 305.0

@@ -19,6 +19,7 @@ from t2t_mdao.components.thermal.ftms import (
 from t2t_mdao.components.thermal.parameters import FtmsParameters, VcsParams
 
 from helpers import component_problem as _problem
+from thermal_balances import assert_entropy_sources
 from thermal_balances import ftms_balances as _balances
 from thermal_standins import closed_loop
 
@@ -118,11 +119,7 @@ def test_energy_balances_close_at_every_node_off_equilibrium():
     for name, r in _balances(prob).items():
         assert np.max(np.abs(r)) < 1e-9, name
     # the exergy bookkeeping lists every entropy source of the subsystem
-    outputs = prob.model.list_outputs(prom_name=True, out_stream=None)
-    promoted = {meta["prom_name"] for _, meta in outputs if meta["prom_name"].startswith("Sgen_")}
-    assert promoted == set(FTMS_ENTROPY_SOURCES), promoted ^ set(FTMS_ENTROPY_SOURCES)
-    for s in FTMS_ENTROPY_SOURCES:
-        assert np.all(prob.get_val(s) >= -1e-9), s
+    assert_entropy_sources(prob, FTMS_ENTROPY_SOURCES)
     _partials_ok(prob, includes=["ftms.*"])
 
 
