@@ -9,7 +9,8 @@ build_hx_sizing_problem(design_point, ...)
 run_case(path_or_dict, out=...)
     One mission simulation (``t2t run``), returns the ``summary.json`` dict.
 build_mission_problem(case)
-    Unconfigured mission ``om.Problem`` (pre-mission HX bank + dymos trajectory).
+    Unconfigured :class:`~t2t_mdao.mission.problem.MissionProblem` (an ``om.Problem``:
+    pre-mission HX bank + dymos trajectory; ``.case``, ``.thermal``, ``.solve_log``).
 optimize_case(path_or_dict, objective=..., out=...)
     Mission-integrated HX optimization (``t2t optimize``), returns the ``optimization.json``
     dict.
@@ -53,12 +54,16 @@ warnings.filterwarnings("ignore", message=".*nonlinear solver that computes grad
 warnings.filterwarnings("ignore", message="Your model has stalled three times")
 
 from t2t_mdao.config.sizing_case import load_sizing_case  # noqa: E402,F401
-from t2t_mdao.mission.problem import build_mission_problem, initialize_mission  # noqa: E402,F401
+from t2t_mdao.mission.problem import (  # noqa: E402,F401
+    MissionProblem,
+    build_mission_problem,
+    initialize_mission,
+)
 from t2t_mdao.post.compare import compare_runs  # noqa: E402,F401
 from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, size_hx  # noqa: E402,F401
 from t2t_mdao.studies.optimize import build_optimization_problem, optimize_case  # noqa: E402,F401
 from t2t_mdao.studies.run import run_case  # noqa: E402,F401
 
 __all__ = ["size_hx", "build_hx_sizing_problem", "load_sizing_case", "run_case",
-           "build_mission_problem", "initialize_mission", "optimize_case",
+           "MissionProblem", "build_mission_problem", "initialize_mission", "optimize_case",
            "build_optimization_problem", "compare_runs"]

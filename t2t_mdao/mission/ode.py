@@ -129,6 +129,86 @@ ENGINE_OUTPUTS = (("fuel_flow_total", "fuel_flow_engines"), ("thrust_total", "th
                   ("throttle", "throttle"))
 
 
+#: Every coupling between the ODE's subsystems, read top to bottom: ``(source, target, what
+#: flows)``, both promoted names of the ODE. Where the two names are the same, promotion makes
+#: the connection; otherwise :class:`T2TMissionODE` connects them. Not listed: the flight
+#: condition (``profile``, ``atmos``, ``dead_state``: altitude, Mach, ambient and dead state,
+#: promoted to every subsystem), the states and static parameters (dymos feeds them), the
+#: exergy bookkeeping (it reads every subsystem's entropy generation), and each exchanger's
+#: ports to its loop (``hx<id>_T_in`` ... ``hx<id>_T_out``, inside the thermal builder
+#: :meth:`~t2t_mdao.mission.thermal.ThermalSystem.add_to_ode`). ``tests/mission/
+#: test_couplings.py`` checks that the set-up ODE has exactly these couplings.
+AIRCRAFT_COUPLINGS = (
+    ("thrust_required", "thrust_required", "air vehicle -> thrust split: installed thrust the "
+                                           "profile needs"),
+    ("thrust_req", "thrust_req", "thrust split -> engines: thrust required of each engine"),
+    ("P_offtake", "P_offtake", "REPS -> engines: generator shaft power taken from each engine"),
+    ("fuel_flow_engines", "fuel_flow_engines", "engines -> fuel accounting: engine fuel flow"),
+)
+
+#: ... and those of the thermal subsystems (APTMS, FTMS, the exchangers' fans and pumps).
+THERMAL_COUPLINGS = (
+    # HPC bleed: the engines' HPC exit air, conditioned (precooler, PRSOV), feeds the air
+    # cycle and the IPP; the bleed they draw is taken from the engines
+    ("T_hpc_exit", "T_hpc_exit", "engines -> bleed conditioning: HPC exit temperature"),
+    ("P_hpc_exit", "P_hpc_exit", "engines -> bleed conditioning: HPC exit pressure"),
+    ("W_bleed_hpc_total", "bleed.W_bleed", "APTMS -> bleed conditioning: HPC bleed of the air "
+                                           "cycle and the IPP (all engines)"),
+    ("T_bleed", "T_hpc", "bleed conditioning -> APTMS: bleed temperature at the air cycle, IPP "
+                         "and cockpit mixer"),
+    ("P_bleed", "P_hpc", "bleed conditioning -> APTMS: bleed pressure"),
+    ("W_bleed_hpc_per_engine", "W_bleed_hpc", "APTMS -> engines: HPC bleed drawn from each "
+                                              "engine"),
+    # fuel: the engines burn the FTMS's fuel at its feed temperature; the IPP's fuel is drawn
+    # through the same system; the engines' bearing heat goes to the fuel-oil loop (HX 6)
+    ("fuel_flow_engines", "W_fuel_engines", "engines -> FTMS: engine fuel flow"),
+    ("T_fuel_feed", "T_fuel", "FTMS -> engines: fuel temperature at the engines"),
+    ("oil_heat", "Q_bearing", "engines -> FTMS: bearing heat into the oil loop"),
+    ("W_fuel_ipp", "W_fuel_ipp", "APTMS -> FTMS: IPP fuel flow"),
+    ("W_fuel_ipp", "fuel_flow_ipp", "APTMS -> fuel accounting: IPP fuel flow"),
+    # electrical power: the IPP generator carries its share of the load; the generators'
+    # heat goes into the fuel; pumps, fans and the VCS are electrical loads
+    ("P_ipp_load", "P_ipp_load", "REPS -> APTMS: IPP generator load (sets the IPP fuel flow)"),
+    ("Q_generator", "Q_generator", "REPS -> FTMS: generator heat into the fuel"),
+    ("P_pump_elec", "P_pump_elec", "FTMS -> REPS: electrical power of the liquid pumps"),
+    ("P_vcs_elec", "P_vcs_elec", "FTMS -> REPS: electrical power of the VCS compressor"),
+    ("P_hx_pumping", "P_hx_pumping", "exchangers' fans and pumps -> REPS: pumping power"),
+    # air vehicle: flight speed in; the cooling and ram air's momentum drag out
+    ("V", "V", "air vehicle -> APTMS, FTMS, systems drag: flight speed"),
+    ("F_ram_drag", "F_ram_drag", "FTMS -> systems drag: HX 5 ram-air momentum drag"),
+    ("drag_systems", "drag_systems", "systems drag -> air vehicle: drag of the thermal "
+                                     "systems"),
+    ("W_vcs_air", "W_cooling_air_other", "FTMS -> APTMS: VCS condenser air, part of the "
+                                         "cooling-air flow"),
+)
+
+#: ... and, by ``[thermal] cooling_air``, where the cooling air of HX 1-3 comes from.
+COOLING_AIR_COUPLINGS = {
+    "ram": (
+        ("T_ram", "T_cooling_air", "FTMS ram-air inlet -> APTMS: cooling-air temperature"),
+        ("P_ram", "P_cooling_air", "FTMS ram-air inlet -> APTMS: cooling-air pressure"),
+        ("W_cooling_air", "W_cooling_air", "APTMS -> systems drag: ram cooling air (momentum "
+                                           "drag)"),
+    ),
+    "fan_bleed": (
+        ("T_fan_exit", "T_cooling_air", "engines' fan exit -> APTMS: cooling-air temperature"),
+        ("P_fan_exit", "P_cooling_air", "engines' fan exit -> APTMS: cooling-air pressure"),
+        ("W_cooling_air_per_engine", "W_bleed_fan", "APTMS -> engines: fan bleed of each "
+                                                    "engine"),
+    ),
+}
+
+
+def ode_couplings(thermal=None):
+    """The couplings of an ODE with or without the thermal subsystems: ``(source, target,
+    what flows)`` (:data:`AIRCRAFT_COUPLINGS`, :data:`THERMAL_COUPLINGS`,
+    :data:`COOLING_AIR_COUPLINGS`)."""
+    if thermal is None:
+        return AIRCRAFT_COUPLINGS
+    return (AIRCRAFT_COUPLINGS + THERMAL_COUPLINGS
+            + COOLING_AIR_COUPLINGS[thermal.config["cooling_air"]])
+
+
 def turbofan_builder(num_nodes, case):
     """The four installed turbofans of a case
     (:class:`~t2t_mdao.components.propulsion.turbofan.Turbofan`).
@@ -151,7 +231,8 @@ class T2TMissionODE(om.Group):
     (generator offtake), ``engine`` (turbofans), ``fuel`` (fuel accounting), the exergy
     bookkeeping (``fuel_exergy``, ``exergy_ps``, the thermal systems' ``exergy_aptms`` and
     ``exergy_ftms``, ``exergy``: the vehicle balance); the thermal subsystems join through the
-    ``thermal`` option.
+    ``thermal`` option. Every coupling between the subsystems is made at the end of
+    :meth:`setup`, from the table of :func:`ode_couplings`.
 
     Options
     -------
@@ -256,6 +337,10 @@ class T2TMissionODE(om.Group):
             thermal.add_exergy(self, nn)
         self.add_subsystem("exergy", VehicleExergyBalance(
             num_nodes=nn, acceleration_term=d["mission"]["acceleration_term"]), promotes=["*"])
+        # the couplings between the subsystems, all in one table (same names: by promotion)
+        for source, target, _ in ode_couplings(thermal):
+            if source != target:
+                self.connect(source, target)
 
 
 def _num_segments(seg, mission):

@@ -40,8 +40,40 @@ def hx_inputs(case):
     return points, settings, designs
 
 
+class MissionProblem(om.Problem):
+    """An ``om.Problem`` flying one mission case, and what the studies need to know of it.
+
+    Built by :func:`build_mission_problem` (unconfigured: no driver, not set up); an
+    ``om.Problem`` in every other respect.
+
+    Attributes
+    ----------
+    case : MissionCase
+        The case the problem flies.
+    thermal : ThermalSystem or None
+        The builder of the thermal subsystems, None for a mission without them.
+    engine_builder : callable
+        ``engine_builder(num_nodes, case) -> (system, promoted outputs)``
+        (:func:`~t2t_mdao.mission.ode.turbofan_builder` by default).
+    solve_log : SolveLog
+        Every phase solve and line-search back-off (:mod:`t2t_mdao.mission.solvers`).
+    optimization : dict or None
+        The ``[optimize]`` settings of an optimization problem
+        (:func:`~t2t_mdao.studies.optimize.build_optimization_problem`), else None.
+    """
+
+    def __init__(self, case, thermal, engine_builder, name=None):
+        super().__init__(name=name, reports=False)
+        self.case = case
+        self.thermal = thermal
+        self.engine_builder = engine_builder
+        self.solve_log = SolveLog()
+        self.optimization = None
+
+
 def build_mission_problem(case, engine_builder=None, name=None):
-    """An unconfigured problem flying ``case`` (a path, dict or :class:`MissionCase`).
+    """An unconfigured :class:`MissionProblem` flying ``case`` (a path, dict or
+    :class:`MissionCase`).
 
     Model: ``pre_mission`` (:class:`~t2t_mdao.mission.premission.HXDesignBank`) then ``traj``
     (:func:`~t2t_mdao.mission.ode.build_trajectory`), the exchanger mass connected to the
@@ -51,11 +83,10 @@ def build_mission_problem(case, engine_builder=None, name=None):
         case = load_mission_case(case)
     points, settings, designs = hx_inputs(case)
     thermal = ThermalSystem(case, points) if case.data["thermal"]["enabled"] else None
-    prob = om.Problem(name=name, reports=False)
+    prob = MissionProblem(case, thermal, engine_builder or turbofan_builder, name=name)
     prob.model.add_subsystem("pre_mission", HXDesignBank(points=points, designs=designs,
                                                          settings=settings))
-    log = SolveLog()
-    traj = build_trajectory(case, engine_builder or turbofan_builder, thermal=thermal, log=log)
+    traj = build_trajectory(case, prob.engine_builder, thermal=thermal, log=prob.solve_log)
     prob.model.add_subsystem("traj", traj)
     prob.model.connect("pre_mission.m_hx_total", "traj.parameters:m_hx")
     for pname, (_, src, _, _) in (thermal.static_parameters() if thermal else {}).items():
@@ -63,10 +94,6 @@ def build_mission_problem(case, engine_builder=None, name=None):
     if thermal is not None:
         _add_mission_limits(prob, case)
     _add_exergy_totals(prob, case, thermal)
-    prob.case = case
-    prob.thermal = thermal
-    prob.engine_builder = engine_builder or turbofan_builder
-    prob.solve_log = log  # every phase solve and line-search back-off (t2t_mdao/mission/solvers.py)
     return prob
 
 
@@ -146,9 +173,8 @@ def initialize_mission(prob, case=None, verbose=False):
                  "fuel_used_ipp": 0.0 * t}
         for name in FUEL_STATES:
             phase.set_state_val(name, guess[name], time_vals=t)
-    thermal = getattr(prob, "thermal", None)
-    if thermal is not None:
-        _initialize_thermal(prob, case, thermal, verbose)
+    if prob.thermal is not None:
+        _initialize_thermal(prob, case, prob.thermal, verbose)
 
 
 def _thermal_start(prob, case, thermal):

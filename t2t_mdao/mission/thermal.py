@@ -5,7 +5,8 @@ case it knows what it adds at every node of the ODE, which states it has (with t
 scaling and whether they start at equilibrium), which static parameters the exchangers read
 from the pre-mission sizing, which outputs to record, and which limits can be constrained.
 
-Couplings (T2T-SPEC 5, 9):
+Its couplings with the rest of the aircraft (T2T-SPEC 5, 9), made in the ODE's coupling
+table (:data:`~t2t_mdao.mission.ode.THERMAL_COUPLINGS`, ``t2t_mdao/mission/ode.py``):
 
 * HPC bleed of the air cycle and the IPP is taken from the engines (costs fuel), through a
   precooler and pressure-regulating valve (``components/thermal/bleed.py``);
@@ -239,14 +240,19 @@ class ThermalSystem:
 
     # ---- the ODE -------------------------------------------------------------------------
     def add_to_ode(self, ode, nn):
-        """Add APTMS, FTMS, the exchangers and their couplings to a mission ODE group."""
+        """Add APTMS, FTMS and the exchangers, each with its fan and pumping power, to a
+        mission ODE group.
+
+        Only the exchangers' own ports are connected here (each exchanger to its loop in the
+        APTMS or FTMS, its fan and its pumping power); every coupling between subsystems is in
+        the ODE's table (:data:`~t2t_mdao.mission.ode.THERMAL_COUPLINGS`).
+        """
         p = self.params
         ode.add_subsystem("bleed", BleedConditioning(num_nodes=nn,
                                                      T_max=self.config["bleed_T_max_K"],
                                                      P_max=self.config["bleed_P_max_Pa"]),
                           promotes_inputs=["T_hpc_exit", "P_hpc_exit", "T_amb"],
                           promotes_outputs=["T_bleed", "P_bleed", "Q_precooler", "Sgen_bleed"])
-        ode.connect("W_bleed_hpc_total", "bleed.W_bleed")
         ode.add_subsystem("aptms", AptmsGroup(num_nodes=nn, params=p.aptms), promotes=["*"])
         ode.add_subsystem("ftms", FtmsGroup(num_nodes=nn, params=p.ftms), promotes=["*"])
         for i in HX_IDS:
@@ -286,30 +292,10 @@ class ThermalSystem:
         for i in HX_IDS:
             ode.connect(f"hx{i}_pumping.P_pumping", f"hx_pumping.P_{i}")
         ode.promotes("hx_pumping", outputs=["P_hx_pumping"])
-        # cooling air: ram (drag) or fan bleed (engine bleed)
-        if self.ram:
-            ode.connect("T_ram", "T_cooling_air")
-            ode.connect("P_ram", "P_cooling_air")
-            ode.add_subsystem(
-                "systems_drag",
-                SystemsDrag(num_nodes=nn, ram_flows=("W_cooling_air",), forces=("F_ram_drag",)),
-                promotes=["*"],
-            )
-        else:
-            ode.connect("T_fan_exit", "T_cooling_air")
-            ode.connect("P_fan_exit", "P_cooling_air")
-            ode.connect("W_cooling_air_per_engine", "W_bleed_fan")
-            ode.add_subsystem("systems_drag", SystemsDrag(num_nodes=nn, forces=("F_ram_drag",)),
-                              promotes=["*"])
-        # engine couplings
-        ode.connect("W_bleed_hpc_per_engine", "W_bleed_hpc")
-        ode.connect("T_bleed", "T_hpc")
-        ode.connect("P_bleed", "P_hpc")
-        ode.connect("oil_heat", "Q_bearing")
-        ode.connect("T_fuel_feed", "T_fuel")
-        ode.connect("fuel_flow_engines", "W_fuel_engines")
-        ode.connect("W_fuel_ipp", "fuel_flow_ipp")
-        ode.connect("W_vcs_air", "W_cooling_air_other")
+        # the thermal systems' drag; ram cooling air adds its momentum drag
+        ode.add_subsystem("systems_drag", SystemsDrag(
+            num_nodes=nn, ram_flows=("W_cooling_air",) if self.ram else (),
+            forces=("F_ram_drag",)), promotes=["*"])
 
     def add_exergy(self, ode, nn):
         """Entropy generation and exergy destruction of the APTMS and FTMS (T2T-SPEC 8).

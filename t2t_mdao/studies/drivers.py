@@ -1,5 +1,18 @@
 """Optimizer drivers: pyOptSparse (IPOPT/SNOPT) when it is installed, SciPy SLSQP otherwise
-(optionally backing off from failed model evaluations)."""
+(optionally backing off from failed model evaluations).
+
+This module is the one place where the optimization reaches into OpenMDAO internals (pinned
+by ``openmdao<3.46`` in pyproject.toml, and each checked by name in
+``tests/studies/test_optimize.py::test_the_openmdao_internals_of_the_drivers_are_there``, which
+fails with the list of what an upgrade removed):
+
+* ``ScipyOptimizeDriver._objfunc`` (overridden: an evaluation that raised
+  ``om.AnalysisError`` is answered with the last converged one), its ``_exc_info`` (the error
+  SciPy re-raises) and ``_con_cache`` (the constraints of the last evaluation);
+* ``ScipyOptimizeDriver._scipy_optimize_result`` (SciPy's own result: iterations, message);
+* the model's output vector ``model._outputs`` (``asarray``/``set_val``: the snapshot of a
+  converged evaluation, states and Newton unknowns included).
+"""
 
 import importlib.util
 
@@ -90,6 +103,19 @@ class BackOffScipyDriver(om.ScipyOptimizeDriver):
         model._outputs.set_val(outputs)
         self._con_cache = cons
         return f_good + self.options["penalty"] * max(abs(f_good), 1.0)
+
+
+#: The OpenMDAO internals this module uses: (object, attribute).
+OPENMDAO_INTERNALS = (("ScipyOptimizeDriver", "_objfunc"), ("ScipyOptimizeDriver", "_exc_info"),
+                      ("ScipyOptimizeDriver", "_con_cache"),
+                      ("ScipyOptimizeDriver", "_scipy_optimize_result"),
+                      ("model._outputs", "asarray"), ("model._outputs", "set_val"))
+
+
+def scipy_result(driver):
+    """SciPy's ``OptimizeResult`` of a SciPy driver's last run (None for other drivers or before
+    a run)."""
+    return getattr(driver, "_scipy_optimize_result", None)
 
 
 def make_optimizer_driver(maxiter=200, tol=1e-8, optimizer=None, disp=False, back_off=None):

@@ -41,7 +41,7 @@ from t2t_mdao.mission.problem import (
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
 from t2t_mdao.post.convergence import max_violation, plot_convergence
-from t2t_mdao.studies.drivers import make_optimizer_driver, pyoptsparse_optimizer
+from t2t_mdao.studies.drivers import make_optimizer_driver, pyoptsparse_optimizer, scipy_result
 from t2t_mdao.studies.run import (
     FloatingPointCounter,
     StepTimer,
@@ -162,7 +162,7 @@ def build_optimization_problem(case, opt=None):
         prob.model.add_constraint(name, lower=lo, upper=hi, units=units, ref=ref)
     obj, units, _ = OBJECTIVE_OUTPUTS[opt["objective"]]
     prob.model.add_objective(obj, units=units, ref=OBJECTIVE_REF[opt["objective"]])
-    prob.opt = opt
+    prob.optimization = opt
     return prob
 
 
@@ -375,7 +375,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
             # summary line gives as `message`: the progress lines go to the stream saved above
             with contextlib.redirect_stdout(io.StringIO()):
                 prob.run_driver()
-            res = getattr(prob.driver, "_scipy_optimize_result", None)
+            res = scipy_result(prob.driver)
             message = str(getattr(res, "message", "")) if res is not None else ""
         except om.AnalysisError as exc:
             message = f"stopped: the model could not be evaluated ({exc})"
@@ -390,7 +390,7 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         # model_evaluations: the missions the driver evaluated, as its recorder saw them
         # (driver.result.model_evals also counts its run of the post-optimization components)
         result = prob.driver.result
-        res = getattr(prob.driver, "_scipy_optimize_result", None)
+        res = scipy_result(prob.driver)
         iterations = int(getattr(res, "nit", result.iter_count)) if res is not None \
             else int(result.iter_count)
         success = bool(result.success) and violation <= 1e-6 and not message.startswith("stopped")

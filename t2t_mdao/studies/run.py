@@ -37,7 +37,7 @@ def hx_summary(prob, case):
 
 def thermal_summary(prob, case):
     """Limit temperatures, IPP speed and entropy generation of a thermal run (else empty)."""
-    thermal = getattr(prob, "thermal", None)
+    thermal = prob.thermal
     if thermal is None:
         return {}
 
@@ -62,7 +62,7 @@ def exergy_summary(prob, case):
     build_mission_problem`'s ``exergy`` group; ``min_entropy_generation_W_per_K`` is the
     smallest rate of any subsystem, exchanger or of the wake at any node (>= 0: second law).
     """
-    thermal = getattr(prob, "thermal", None) is not None
+    thermal = prob.thermal is not None
 
     def gj(name):
         return float(prob.get_val(f"exergy.{name}", units="GJ")[0])

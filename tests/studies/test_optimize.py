@@ -9,6 +9,7 @@ finite-difference check of the optimization's totals are ``slow``.
 import json
 
 import numpy as np
+import openmdao
 import openmdao.api as om
 import pytest
 from test_thermal_mission import short_case_data
@@ -19,7 +20,12 @@ from t2t_mdao.config.mission_case import load_mission_case
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.mission.problem import initialize_mission
 from t2t_mdao.mission.thermal import HX_IDS
-from t2t_mdao.studies.drivers import BackOffScipyDriver, pyoptsparse_optimizer
+from t2t_mdao.studies.drivers import (
+    OPENMDAO_INTERNALS,
+    BackOffScipyDriver,
+    pyoptsparse_optimizer,
+    scipy_result,
+)
 from t2t_mdao.studies.optimize import (
     DEFAULT_BOUNDS,
     build_optimization_problem,
@@ -86,6 +92,18 @@ def test_back_off_driver_recovers_from_failed_evaluations():
     for name, exact in (("x", 2.5), ("y", -4.5)):
         assert abs(prob.get_val(name)[0] - exact) < 1e-6
         assert abs(clean.get_val(name)[0] - exact) < 1e-6
+
+
+def test_the_openmdao_internals_of_the_drivers_are_there():
+    # the back-off driver and the optimization's summary use these OpenMDAO internals
+    # (t2t_mdao/studies/drivers.py): an OpenMDAO upgrade that renames one fails here, by name
+    prob = _toy(())
+    prob.run_driver()
+    objects = {"ScipyOptimizeDriver": prob.driver, "model._outputs": prob.model._outputs}
+    gone = [f"{obj}.{attr}" for obj, attr in OPENMDAO_INTERNALS
+            if not hasattr(objects[obj], attr)]
+    assert not gone, f"OpenMDAO {openmdao.__version__} has no {', '.join(gone)}"
+    assert scipy_result(prob.driver).nit >= 1
 
 
 def test_back_off_driver_stops_after_max_failures():

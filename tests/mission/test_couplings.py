@@ -1,0 +1,97 @@
+"""The ODE's coupling table is the whole truth about how its subsystems are coupled.
+
+For each kind of ODE (no thermal subsystems, thermal with ram cooling air, thermal with fan
+bleed) a one-node ODE is set up and every connection between two of its subsystems is read
+back through OpenMDAO's public API: each entry of :func:`ode_couplings` must be made, and
+every connection between subsystems must be an entry (or one of the kinds the table says it
+leaves out).
+"""
+
+import re
+import tomllib
+
+import openmdao.api as om
+import pytest
+
+from t2t_mdao.config.data import cases_dir
+from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.mission.ode import (
+    AIRCRAFT_COUPLINGS,
+    COOLING_AIR_COUPLINGS,
+    THERMAL_COUPLINGS,
+    T2TMissionODE,
+    ode_couplings,
+    turbofan_builder,
+)
+from t2t_mdao.mission.problem import hx_inputs
+from t2t_mdao.mission.thermal import ThermalSystem
+
+#: ODE subsystems whose outputs every subsystem reads (the flight condition).
+FLIGHT_CONDITION = ("profile", "atmos", "dead_state")
+#: ... and the bookkeeping that reads every subsystem's entropy generation.
+EXERGY = re.compile(r"(exergy|exergy_\w+|fuel_exergy)$")
+#: An exchanger, its fan or pumping power, or the pumping sum ...
+EXCHANGER = re.compile(r"hx\d(_fan|_pumping)?$|hx_pumping$")
+#: ... connected to its loop by its ports (``hx<id>_T_in``, ``hx<id>.T_out``, ...).
+PORT = re.compile(r"hx\d[._]")
+
+
+def _ode_problem(case_name, cooling_air=None):
+    data = tomllib.loads((cases_dir() / f"{case_name}.toml").read_text())
+    if cooling_air is not None:
+        data["thermal"]["cooling_air"] = cooling_air
+    case = load_mission_case(data)
+    thermal = None
+    if case.data["thermal"]["enabled"]:
+        points, _, _ = hx_inputs(case)
+        thermal = ThermalSystem(case, points)
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("ode", T2TMissionODE(
+        num_nodes=1, segment=case.segments[0], case=case, engine_builder=turbofan_builder,
+        thermal=thermal), promotes=["*"])
+    prob.setup()
+    prob.final_setup()
+    return prob, thermal
+
+
+def _subsystem_connections(prob):
+    """``{(source, target)}`` by promoted names, of connections between two ODE subsystems
+    (not from an automatic independent variable: states, parameters, unconnected inputs)."""
+    model = prob.model
+    inputs = model.list_inputs(prom_name=True, out_stream=None, return_format="dict")
+    outputs = model.list_outputs(prom_name=True, out_stream=None, return_format="dict")
+    found = set()
+    for abs_in, meta in inputs.items():
+        src = model.get_source(abs_in)
+        if src.startswith("_auto_ivc."):
+            continue
+        sub_src, sub_tgt = src.split(".")[1], abs_in.split(".")[1]
+        if sub_src == sub_tgt:
+            continue
+        found.add((outputs[src]["prom_name"], meta["prom_name"], sub_src, sub_tgt))
+    return found
+
+
+@pytest.mark.parametrize("case_name, cooling_air", [("mission", None), ("baseline", "ram"),
+                                                     ("baseline", "fan_bleed")])
+def test_the_coupling_table_is_every_coupling_of_the_ode(case_name, cooling_air):
+    prob, thermal = _ode_problem(case_name, cooling_air)
+    table = ode_couplings(thermal)
+    found = _subsystem_connections(prob)
+    made = {(src, tgt) for src, tgt, _, _ in found}
+    # every entry is made ...
+    missing = [(src, tgt) for src, tgt, _ in table if (src, tgt) not in made]
+    assert not missing, f"couplings of the table the ODE does not make: {missing}"
+    # ... and the ODE makes no other coupling between its subsystems
+    listed = {(src, tgt) for src, tgt, _ in table}
+    unlisted = sorted(
+        (src, tgt, a, b) for src, tgt, a, b in found
+        if (src, tgt) not in listed and a not in FLIGHT_CONDITION and not EXERGY.match(b)
+        and not ((EXCHANGER.match(a) or EXCHANGER.match(b)) and PORT.match(src + tgt)))
+    assert not unlisted, f"couplings missing from the table in t2t_mdao/mission/ode.py: {unlisted}"
+
+
+def test_every_coupling_says_what_flows():
+    entries = AIRCRAFT_COUPLINGS + THERMAL_COUPLINGS + sum(COOLING_AIR_COUPLINGS.values(), ())
+    for src, tgt, what in entries:
+        assert re.match(r"[\w ,'-]+ -> [\w ,'-]+: \w", what), (src, tgt, what)
