@@ -51,7 +51,7 @@ DESIGN = [f"pre_mission.design.hx{i}_{v}" for i in HX_IDS for v in ("s", "L")]
 PROFILE_ROWS = {
     "phase Newton solves": ("solvers.py", "solve"),
     "  transient exchangers: heat-transfer march": ("hx/transient.py", "_march"),
-    "  turbofan cycle": ("turbofan.py", "evaluate_turbofan"),
+    "  turbofan cycle": ("turbofan/solve.py", "evaluate_turbofan"),
     "  sparse LU factorizations (splu)": ("linsolve.py", "splu"),
     "  linearizations (compute_partials)": ("explicitcomponent.py", "_compute_partials_wrapper"),
     "  line-search evaluations": ("solvers.py", "_iter_initialize"),

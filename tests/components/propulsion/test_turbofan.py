@@ -1,4 +1,4 @@
-"""The propulsion subsystem (T2T-SPEC 4): partials, physics, trends and limits."""
+"""The propulsion subsystem (docs/model.md §5): partials, physics, trends and limits."""
 
 import dataclasses
 
@@ -9,6 +9,7 @@ from openmdao.utils.assert_utils import assert_check_partials
 
 from t2t_mdao.components.properties.fluids import JP8, Air
 from t2t_mdao.components.propulsion import turbofan as tf
+from t2t_mdao.components.propulsion.turbofan import gas, jets
 
 P = tf.DEFAULT_PARAMETERS
 DZ = tf.design_turbofan()
@@ -37,13 +38,14 @@ def random_nodes(n, seed=1):
 
 
 def _gas_h(T, f=None):
-    ff = None if f is None else tf.Jet(np.asarray(f, float))
-    return tf.Gas(tf.Jet(np.asarray(T, float)), ff).h.v
+    ff = None if f is None else jets.Jet(np.asarray(f, float))
+    return gas.Gas(jets.Jet(np.asarray(T, float)), ff).h.v
 
 
 def _gas_s(T, Pt, f=None):
-    g = tf.Gas(tf.Jet(np.asarray(T, float)), None if f is None else tf.Jet(np.asarray(f, float)))
-    return tf._entropy(g, tf.Jet(np.asarray(Pt, float))).v
+    g = gas.Gas(jets.Jet(np.asarray(T, float)),
+                None if f is None else jets.Jet(np.asarray(f, float)))
+    return gas._entropy(g, jets.Jet(np.asarray(Pt, float))).v
 
 
 # ------------------------------------------------------------------------------------------
@@ -53,11 +55,11 @@ def test_air_properties_agree_with_the_fluids_module():
     # Both are fits to the same NASA data (fluids: Burcat's 200-1000 K polynomials; here a
     # 200-2200 K fit): within 0.1 % over the range they share.
     T = np.linspace(200.0, 1000.0, 81)
-    np.testing.assert_allclose(tf.air_cp(T), Air().cp(T)[0], rtol=1e-3)
+    np.testing.assert_allclose(gas.air_cp(T), Air().cp(T)[0], rtol=1e-3)
     # enthalpy is the exact integral of c_p (complex step of h gives c_p to 1e-12)
     h = 1e-30
-    cs = tf.Gas(tf.Jet(T + 1j * h)).h.v.imag / h
-    np.testing.assert_allclose(cs, tf.air_cp(T), rtol=1e-12)
+    cs = gas.Gas(jets.Jet(T + 1j * h)).h.v.imag / h
+    np.testing.assert_allclose(cs, gas.air_cp(T), rtol=1e-12)
 
 
 def test_design_point():
@@ -172,7 +174,7 @@ def test_rated_thrust_and_lapse():
 
 
 def test_cruise_tsfc_in_range():
-    # T2T-SPEC 4: cruise TSFC 0.65-0.8 lbm/(lbf h) at M0.8/35 kft, over 40-100 % of the
+    # docs/model.md §5: cruise TSFC 0.65-0.8 lbm/(lbf h) at M0.8/35 kft, over 40-100 % of the
     # maximum cruise thrust.
     Fm = run(**CRUISE, thrust_req=1.0)["thrust_max"][0]
     frac = np.linspace(0.4, 0.99, 6)

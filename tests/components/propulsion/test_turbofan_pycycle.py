@@ -1,4 +1,4 @@
-"""The turbofan model against pyCycle (T2T-SPEC 4: thrust and TSFC within 5 %).
+"""The turbofan model against pyCycle (docs/model.md §5: thrust and TSFC within 5 %).
 
 pyCycle builds the same engine from its own elements (inlet, fan, splitter, HPC, bleeds,
 combustor, HPT, LPT, ducts, mixer, convergent nozzle, shafts) with NASA CEA equilibrium
@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 
 from t2t_mdao.components.propulsion import turbofan as tf
+from t2t_mdao.components.propulsion.turbofan import gas
 
 pyc = pytest.importorskip("pycycle.api")
 om = pytest.importorskip("openmdao.api")
@@ -57,12 +58,12 @@ def test_gas_fits_match_the_nasa_polynomials():
     # weighs about 6 % in the mixture).
     T = np.linspace(200.0, 2200.0, 401)
     x = {"N2": 0.78084, "O2": 0.20946, "Ar": 0.00970}
-    cp_air = sum(v * _nasa_cp(k, T) for k, v in x.items()) / tf.M_AIR_TF
-    np.testing.assert_allclose(tf.air_cp(T), cp_air, rtol=5e-4)
+    cp_air = sum(v * _nasa_cp(k, T) for k, v in x.items()) / gas.M_AIR_TF
+    np.testing.assert_allclose(gas.air_cp(T), cp_air, rtol=5e-4)
     f = 0.03
     cp_d = (12 * _nasa_cp("CO2", T) + 11.5 * _nasa_cp("H2O", T) - 17.75 * _nasa_cp("O2", T)) \
-        / tf.M_FUEL
-    np.testing.assert_allclose(tf.products_cp(T, f), (cp_air + f * cp_d) / (1 + f), rtol=1e-3)
+        / gas.M_FUEL
+    np.testing.assert_allclose(gas.products_cp(T, f), (cp_air + f * cp_d) / (1 + f), rtol=1e-3)
 
 
 # ------------------------------------------------------------------------------------------
@@ -380,7 +381,7 @@ def test_design_point_matches_pycycle(comparison):
 @pytest.mark.slow
 @pytest.mark.parametrize("point", ["DESIGN", "CRZ_MAX", "MID_MAX", "CRZ_PART"])
 def test_thrust_and_tsfc_within_5_percent(comparison, point):
-    # T2T-SPEC 4: thrust and TSFC within 5 % at three flight conditions (sea-level static,
+    # docs/model.md §5: thrust and TSFC within 5 % at three flight conditions (sea-level static,
     # M0.8/35 kft, M0.5/20 kft at T4_max), plus part-power TSFC at cruise (thrust matched).
     r = comparison[point]
     assert r["Fn"] == pytest.approx(r["Fn_pyc"], rel=0.05)
