@@ -83,7 +83,7 @@ def main():
                                              "T_hot": np.array([305.0])})
     t_run = _timeit(prob.run_model, args.repeat)
     t_lin = _timeit(prob.model.run_linearize, args.repeat)
-    print(f"{'lumped HX1 (spec 7.7)':<28} {1:>7d} {3:>7d} {t_run * 1e3:>10.3f} "
+    print(f"{'lumped HX1 (docs/model.md §7.9)':<28} {1:>7d} {3:>7d} {t_run * 1e3:>10.3f} "
           f"{t_lin * 1e3:>10.3f} {(t_run + t_lin) * 1e3:>8.3f} {(t_run + t_lin) / nn * 1e6:>12.1f}")
 
     print(f"\nsingle-HX phase, HX {args.hx}, GaussLobatto order 3, 30 segments of 20 s")

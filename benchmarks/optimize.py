@@ -5,8 +5,8 @@ and gradient evaluations for both objectives.
 
 Default cases: cases/optimize_fuel.toml and cases/optimize_exergy.toml (their ``[optimize]``
 settings, start at the individually optimized exchangers). Beside each: the original's
-Simulink optimization (T2T-SPEC 9): 863 mission simulations in 12 days for the fuel problem,
-422 in 3 days for the exergy problem; printed as the original's time over this run's wall
+Simulink optimization (docs/model.md §10.2): 863 mission simulations in 12 days for the fuel
+problem, 422 in 3 days for the exergy problem; printed as the original's time over this run's wall
 time. Model and gradient times are also given as ratios to the first (cold) mission solve
 at the start point, measured in the same run, and each evaluation's and gradient's wall time
 (optimization.json's ``evaluations`` and ``gradients``).
@@ -23,7 +23,7 @@ warnings.filterwarnings("ignore")
 from t2t_mdao.config.data import cases_dir  # noqa: E402
 from t2t_mdao.studies.optimize import optimize_case  # noqa: E402
 
-#: The original model's optimizations (T2T-SPEC 9): simulations, days.
+#: The original model's optimizations (docs/model.md §10.2): simulations, days.
 ORIGINAL = {"fuel": (863, 12.0), "exergy": (422, 3.0)}
 
 

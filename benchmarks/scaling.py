@@ -20,9 +20,8 @@ from pathlib import Path
 
 warnings.filterwarnings("ignore")
 
-from t2t_mdao.config.casefile import read_toml  # noqa: E402
 from t2t_mdao.config.data import cases_dir  # noqa: E402
-from t2t_mdao.config.mission_case import load_mission_case  # noqa: E402
+from t2t_mdao.config.mission_case import load_mission_case, read_case_file  # noqa: E402
 from t2t_mdao.mission.ode import phase_grids  # noqa: E402
 from t2t_mdao.mission.problem import build_mission_problem, initialize_mission  # noqa: E402
 from t2t_mdao.studies.run import FloatingPointCounter  # noqa: E402
@@ -30,7 +29,7 @@ from t2t_mdao.studies.run import FloatingPointCounter  # noqa: E402
 
 def fly(path, segments, segment_length_s, n_axial=None):
     """Set up, seed and solve one grid (``n_axial`` None: the case's); return its figures."""
-    data = read_toml(path)
+    data = read_case_file(path)
     data["mission"].update(segments=segments, segment_length_s=segment_length_s)
     if n_axial is not None:
         data.setdefault("thermal", {})["n_axial"] = n_axial

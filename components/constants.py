@@ -32,12 +32,12 @@ MATERIALS = {
 }
 DEFAULT_MATERIAL = "aluminium"
 
-#: Overall surface efficiency used when the fin efficiency is fixed (spec 7.3 step 4).
+#: Overall surface efficiency used when the fin efficiency is fixed (docs/model.md §7.4 step 4).
 DEFAULT_ETA_0 = 0.8
 #: Gas-side pressure used at the HX design points when a case gives none, Pa.
 DEFAULT_DESIGN_PRESSURE = P_STD
-#: Pressure-drop window of every exchanger side, Pa (spec 7.4).
+#: Pressure-drop window of every exchanger side, Pa (docs/model.md §9).
 DP_MIN, DP_MAX = 1.0, 30.0e3
 
-#: Lower heating value of JP-8, J/kg (T2T-SPEC 8: the default fuel exergy H*).
+#: Lower heating value of JP-8, J/kg (docs/model.md §8: the default fuel exergy H*).
 LHV_JP8 = 43.2e6

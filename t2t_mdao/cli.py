@@ -95,7 +95,7 @@ def build_parser():
 
     p = sub.add_parser("size-hx", help="per-HX minimum-mass sizing (local and global)",
                        description="Minimum-mass sizing of the heat exchangers at their design "
-                                   "points (T2T-SPEC 7.4).")
+                                   "points (docs/model.md §9).")
     p.add_argument("--hx", default="all", help="exchanger id or 'all' (default all)")
     p.add_argument("--method", default="both", choices=("local", "global", "both"),
                    help="local SLSQP from the start point, global DOE + multistart, or both")
@@ -116,8 +116,8 @@ def build_parser():
 
     p = sub.add_parser("optimize", help="mission-integrated optimization of the six exchangers",
                        description="Minimize the mission fuel or the total exergy destroyed "
-                                   "over the 18 HX design variables (T2T-SPEC 9); writes what "
-                                   "`t2t run` writes at the optimum plus optimization.json, "
+                                   "over the 18 HX design variables (docs/model.md §10.2); writes "
+                                   "what `t2t run` writes at the optimum plus optimization.json, "
                                    "driver_cases.sql and convergence.png.")
     p.add_argument("case", help="thermal mission case file, e.g. cases/optimize_fuel.toml")
     p.add_argument("--objective", default=None, choices=("fuel", "exergy"),

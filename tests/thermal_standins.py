@@ -11,7 +11,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.properties.media import get_medium
 
-#: HX design points (T2T-SPEC 6): media (cold, hot), T_cold, mdot_cold, T_hot, mdot_hot, Q.
+#: HX design points (docs/model.md §7.1): media (cold, hot), T_cold, mdot_cold, T_hot, mdot_hot, Q.
 DESIGN = {
     "hx1": (("air", "pao"), 284.45, 5.1021, 321.56, 1.8144, 122260.0),
     "hx2": (("air", "air"), 274.36, 4.1228, 354.19, 0.7696, 40900.0),

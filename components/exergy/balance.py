@@ -1,4 +1,4 @@
-"""Total-vehicle exergy balance (Riggins) and the exergy-destruction bookkeeping (T2T-SPEC 8).
+"""Total-vehicle exergy balance (Riggins) and the exergy-destruction bookkeeping (docs/model.md §8).
 
 For the vehicle flying the prescribed trajectory (Riggins, Camberos and Moorhouse),
 
@@ -85,7 +85,7 @@ class VehicleExergyBalance(om.ExplicitComponent):
 
     Inputs
     ------
-    fuel_flow_engines, fuel_flow_ipp : (nn,), kg/s
+    W_fuel_engines, W_fuel_ipp : (nn,), kg/s
     H_star : (nn,), J/kg, fuel flow exergy
     V, V_rate, h_rate : (nn,), m/s, m/s**2, m/s
     mass : (nn,), kg
@@ -116,8 +116,8 @@ class VehicleExergyBalance(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        ins = [("fuel_flow_engines", "kg/s", 1.0, "installed engine fuel flow"),
-               ("fuel_flow_ipp", "kg/s", 0.0, "IPP fuel flow"),
+        ins = [("W_fuel_engines", "kg/s", 1.0, "installed engine fuel flow"),
+               ("W_fuel_ipp", "kg/s", 0.0, "IPP fuel flow"),
                ("H_star", "J/kg", 4.32e7, "fuel flow exergy"), ("V", "m/s", 200.0, "airspeed"),
                ("V_rate", "m/s**2", 0.0, "rate of change of airspeed"),
                ("h_rate", "m/s", 0.0, "altitude rate"), ("mass", "kg", 1e5, "vehicle mass"),
@@ -135,7 +135,7 @@ class VehicleExergyBalance(om.ExplicitComponent):
                 ("Xdot_des_subsystems", "W", 1e7, "sum of the subsystem destruction rates"),
                 ("Xdot_des_wake_unmodelled", "W", 1e7, "wake and unmodelled destruction rate")):
             self.add_output(name, val=np.ones(nn), units=units, ref=ref, desc=desc)
-        self._fuel = ["fuel_flow_engines", "fuel_flow_ipp", "H_star", "V"]
+        self._fuel = ["W_fuel_engines", "W_fuel_ipp", "H_star", "V"]
         self._mech = ["mass", "h_rate"] + (["V", "V_rate"] if self.options["acceleration_term"]
                                            else [])
         both = sorted(set(self._fuel + self._mech))
@@ -149,7 +149,7 @@ class VehicleExergyBalance(om.ExplicitComponent):
         self.declare_partials("Xdot_des_wake_unmodelled", subs, rows=ar, cols=ar, val=-1.0)
 
     def _terms(self, inputs):
-        mf = inputs["fuel_flow_engines"] + inputs["fuel_flow_ipp"]
+        mf = inputs["W_fuel_engines"] + inputs["W_fuel_ipp"]
         H, V = inputs["H_star"], inputs["V"]
         m, hr = inputs["mass"], inputs["h_rate"]
         xf = mf * (H + 0.5 * V**2)
@@ -158,7 +158,7 @@ class VehicleExergyBalance(om.ExplicitComponent):
         if self.options["acceleration_term"]:
             spec = spec + V * inputs["V_rate"]
             d_mech = {"mass": spec, "h_rate": m * G0, "V": m * inputs["V_rate"], "V_rate": m * V}
-        d_fuel = {"fuel_flow_engines": H + 0.5 * V**2, "fuel_flow_ipp": H + 0.5 * V**2,
+        d_fuel = {"W_fuel_engines": H + 0.5 * V**2, "W_fuel_ipp": H + 0.5 * V**2,
                   "H_star": mf, "V": mf * V}
         return xf, m * spec, d_fuel, d_mech
 

@@ -1,4 +1,4 @@
-"""Flow exergy of the fuel, H* (T2T-SPEC section 8).
+"""Flow exergy of the fuel, H* (docs/model.md §8.2).
 
 Default: the lower heating value of JP-8 (43.2 MJ/kg). Option ``'surrogate'``: the Gibbs
 energy of complete combustion of a JP-8 surrogate mixture at the dead state (T0, P0),
@@ -118,7 +118,7 @@ class SurrogateFuel:
 
 
 class FuelExergy(om.ExplicitComponent):
-    """Fuel flow exergy H* at every node (T2T-SPEC section 8).
+    """Fuel flow exergy H* at every node (docs/model.md §8.2).
 
     Inputs
     ------

@@ -1,4 +1,4 @@
-"""Film-coefficient correlations of the exchanger rating models (T2T-SPEC 7.5, 7.7).
+"""Film-coefficient correlations of the exchanger rating models (docs/model.md §7.6-§7.9).
 
 Every correlation returns the Nusselt number ``Nu`` (based on the hydraulic diameter) and
 its logarithmic derivatives ``d ln Nu / d ln x`` with respect to ``Re``, ``Pr``, ``alpha``,
@@ -31,7 +31,7 @@ Correlations
     ``Nu_T = 7.541 (1 - 2.610 a + 4.970 a**2 - 5.119 a**3 + 2.702 a**4 - 0.548 a**5)``)
     at the channel aspect ratio ``a = alpha (1 + alpha**8)**(-1/8)`` (``alpha = s/h``,
     smoothly capped at 1).
-``dittus_boelter`` (the original lumped model, spec 7.7)
+``dittus_boelter`` (the original lumped model, docs/model.md §7.9)
     ``Nu = 0.023 Re**0.8 Pr**n``, ``n = 0.4`` for the fluid being heated, ``0.3`` cooled.
 """
 

@@ -1,4 +1,4 @@
-"""Geometry of an offset-strip-fin plate-fin passage (T2T-SPEC 7.1)."""
+"""Geometry of an offset-strip-fin plate-fin passage (docs/model.md §7.2)."""
 
 import numpy as np
 import openmdao.api as om

@@ -1,4 +1,4 @@
-"""The original lumped heat-exchanger model (T2T-SPEC 7.7), the "before integration" baseline.
+"""The original lumped heat-exchanger model (docs/model.md §7.9), the "before integration" baseline.
 
 One wall temperature per exchanger, Dittus-Boelter film coefficients
 ``Nu = 0.023 Re**0.8 Pr**n`` (``n = 0.4`` on the cold side, which is heated, ``0.3`` on the
@@ -28,7 +28,7 @@ Steady state (:func:`lumped_hx_steady_state`): in the constant-``c_p`` form, wit
 ``T_x,o = (C_x T_x,in + hA_x T_w)/(C_x + hA_x)``; with outlet states (enthalpy fluxes) a few
 Newton steps from there.
 
-Entropy generation (spec 8), from the balances of each fluid (a well-mixed volume at
+Entropy generation (docs/model.md §8), from the balances of each fluid (a well-mixed volume at
 ``T_o``) and of the wall with its films:
 
 * fluid with an outlet state: ``C_cap/T_o dT_o/dt + mdot (s(T_o) - s(T_in)) + Q/T_o``
@@ -47,6 +47,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import dittus_boelter_nusselt, side_properties
+from t2t_mdao.components.hx.interface import NODE_INPUTS, STATIC_INPUTS, T_GUESS, HXModel
 from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
 from t2t_mdao.components.hx.thermo import (
     cp_polynomial,
@@ -55,7 +56,6 @@ from t2t_mdao.components.hx.thermo import (
     resolve_fluid,
     x_minus_log1p,
 )
-from t2t_mdao.components.hx.transient import NODE_INPUTS, STATIC_INPUTS, T_GUESS
 
 #: Dittus-Boelter Prandtl exponents: cold side heated (0.4), hot side cooled (0.3).
 DB_EXPONENT = np.array([0.4, 0.3])
@@ -93,7 +93,7 @@ def _static_names(capacitance):
         ["m_hx"] if capacitance == "hx_mass" else ["m_fluid"])
 
 
-class LumpedHX(om.ExplicitComponent):
+class LumpedHX(HXModel, om.ExplicitComponent):
     """Original lumped exchanger (module docstring) with the transient model's interface.
 
     Inputs
@@ -153,8 +153,9 @@ class LumpedHX(om.ExplicitComponent):
             return []
         return [f"dymos.state_rate_source:{state}", "dymos.state_units:K"]
 
-    def steady_state(self, geometry, T_in, mdot, P_in=None, return_outputs=False):
-        """Closed-form steady states for this model's options (:func:`lumped_hx_steady_state`)."""
+    def steady_state(self, geometry, T_in, mdot, P_in=None, T0=None, return_outputs=False):
+        """Closed-form steady states for this model's options (:func:`lumped_hx_steady_state`;
+        ``T0`` is not needed: no returned output depends on it)."""
         o = self.options
         return lumped_hx_steady_state(geometry, T_in, mdot, P_in, fluids=o["fluids"],
                                       dynamic=o["dynamic"],

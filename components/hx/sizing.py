@@ -1,4 +1,4 @@
-"""Design-point sizing of a counter-flow offset-strip-fin heat exchanger (T2T-SPEC 7.3, 7.6).
+"""Design-point sizing of a counter-flow offset-strip-fin heat exchanger (docs/model.md §7.4, §7.5).
 
 Given the fin geometry of both sides and the core length, the design mass flows, inlet
 temperatures and heat load, the chain below finds the free-flow area of each side at which
@@ -73,7 +73,7 @@ def counterflow_ntu(eps, c_ratio):
 
 
 class MeanFilmTemperature(om.ExplicitComponent):
-    """Temperature at which viscosity is evaluated in the sizing (spec 7.3 step 1).
+    """Temperature at which viscosity is evaluated in the sizing (docs/model.md §7.4 step 1).
 
     ``T_film = T_in + sign Q / (2 mdot c_p)``: the mean of the inlet temperature and the
     approximate outlet temperature, with ``sign = +1`` on the cold side and ``-1`` on the hot.
@@ -244,7 +244,7 @@ class FlowAreaSizing(om.ExplicitComponent):
     implicit-function theorem.
 
     With ``fin_efficiency='variable'`` the overall surface efficiency follows the film
-    coefficient (spec 7.6): ``h = j G c_p Pr^(-2/3)``, ``m = sqrt(2 h / (k_m t_f))``,
+    coefficient (docs/model.md §7.5): ``h = j G c_p Pr^(-2/3)``, ``m = sqrt(2 h / (k_m t_f))``,
     ``eta_f = tanh(m b/2) / (m b/2)``, ``eta_0 = 1 - phi_fin (1 - eta_f)``.
 
     Inputs
@@ -501,7 +501,7 @@ class CorePressureDrop(om.ExplicitComponent):
 
 
 class CoreMassAndArea(om.ExplicitComponent):
-    """Heat-transfer areas, volumes, fluid hold-up and mass of the core (spec 7.3 step 7).
+    """Heat-transfer areas, volumes, fluid hold-up and mass of the core (docs/model.md §7.4 step 7).
 
     Per side, the frontal area of its passages and plates is ``A_c / sigma``; then
 

@@ -1,4 +1,4 @@
-"""Transient multi-node counter-flow offset-strip-fin heat exchanger (T2T-SPEC 7.5, 8).
+"""Transient multi-node counter-flow offset-strip-fin heat exchanger (docs/model.md §7.6, §8.4).
 
 Discretization
 --------------
@@ -33,7 +33,7 @@ friction
 factor of the pressure drop is always Manglik-Bergles (the core geometry), at each cell's
 temperature, with the density at the cell's upstream pressure.
 
-Entropy generation (spec 8), per node: each fluid cell is a control volume bounded at its
+Entropy generation (docs/model.md §8), per node: each fluid cell is a control volume bounded at its
 own temperature ``T``; the wall control volume contains the metal and the two films:
 
 * fluid: ``(m_f/n) c_p/T dT/dt - mdot (s(T_up, P_up) - s(T, P)) + Q/T`` (storage, flow,
@@ -74,8 +74,9 @@ import warnings
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
+from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import CORRELATIONS, film_coefficient, side_properties
+from t2t_mdao.components.hx.interface import NODE_INPUTS, STATIC_INPUTS, T_GUESS, HXModel
 from t2t_mdao.components.hx.osf_correlations import MB_F, blended_power_law
 from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
 from t2t_mdao.components.hx.thermo import (
@@ -92,27 +93,6 @@ N_SAT, N_SAT_POWER = 16.0, 8
 #: Default number of axial nodes.
 DEFAULT_N_AXIAL = 10
 
-#: Static inputs (sizing outputs): name -> (shape, units, default, description).
-STATIC_INPUTS = {  # defaults: the globally sized HX 1 (PAO-air) at its design point
-    "A_s": ((2,), "m**2", [57.0, 32.7], "heat-transfer area of each side"),
-    "A_c": ((2,), "m**2", [0.0701, 0.0392], "free-flow area of each side"),
-    "D_h": ((2,), "m", [1.52e-3, 1.48e-3], "hydraulic diameter of each side"),
-    "alpha": ((2,), None, [0.0783, 0.0783], "fin aspect ratio s/h of each side"),
-    "delta": ((2,), None, [0.0158, 0.0417], "fin ratio t_f/l of each side"),
-    "gamma": ((2,), None, [0.120, 0.120], "fin ratio t_f/s of each side"),
-    "eta_0": ((2,), None, [DEFAULT_ETA_0, DEFAULT_ETA_0], "overall surface efficiency"),
-    "L": ((1,), "m", [0.308], "core length in the flow direction"),
-    "m_metal": ((1,), "kg", [20.6], "metal mass of the core"),
-    "m_fluid": ((2,), "kg", [0.0268, 9.39], "fluid hold-up of each side in the core"),
-}
-#: Per-node inputs: name -> (shape after num_nodes, units, default, description).
-NODE_INPUTS = {
-    "T_in": ((2,), "K", [284.45, 321.56], "inlet temperature of each side"),
-    "mdot": ((2,), "kg/s", [5.1021, 1.8144], "mass flow of each side"),
-    "P_in": ((2,), "Pa", [P_STD, P_STD], "inlet pressure of each side"),
-    "T0": ((), "K", 288.15, "dead-state temperature of the exergy balance"),
-}
-T_GUESS = 300.0
 
 
 def default_dynamic(fluids):
@@ -622,7 +602,7 @@ class HXOperatingPressureDrop(_HXBase):
     Per cell (flow order): ``Re = mdot D_h / (A_c mu(T))``, Manglik-Bergles Fanning ``f(Re)``,
     ``dP = 2 f (L/n) G**2 / (rho D_h)`` with ``G = mdot/A_c``, ``P = P_up - dP``. The density
     of a gas is taken at the stream's inlet pressure, ``rho(T, P_in)`` (option
-    ``gas_density='inlet'``, the default: the incompressible flow of T2T-SPEC 7.5, well
+    ``gas_density='inlet'``, the default: the incompressible flow of docs/model.md §7.6, well
     defined for any pressure drop, which the cooling-air fans make up), or at the cell's
     upstream pressure (``'local'``: an explicit compressible march, which raises an
     AnalysisError when the drop exceeds the inlet pressure).
@@ -819,7 +799,7 @@ class HXOutletsAndDuty(_HXBase):
 
 
 class HXEntropyGeneration(_HXBase):
-    """Entropy generation and exergy destruction per node and in total (spec 8).
+    """Entropy generation and exergy destruction per node and in total (docs/model.md §8).
 
     Per cell of stream x (flow order, inlet ``T_up, P_up``; module docstring):
 
@@ -1024,7 +1004,7 @@ class HXEntropyGeneration(_HXBase):
         self.sp.assemble(partials, vals)
 
 
-class TransientOSFHX(om.Group):
+class TransientOSFHX(HXModel, om.Group):
     """Transient multi-node counter-flow offset-strip-fin exchanger for dymos ODEs.
 
     Chain: :class:`HXNodeHeatTransfer` (film coefficients, node heat transfer, upwind march)
@@ -1071,7 +1051,7 @@ class TransientOSFHX(om.Group):
                              desc="per side: fluid temperatures as states or quasi-steady")
         self.options.declare("gas_density", default="inlet", values=("inlet", "local"),
                              desc="gas density of the pressure drop: at the inlet pressure "
-                                  "(incompressible, spec 7.5) or marched (compressible)")
+                                  "(incompressible, docs/model.md §7.6) or marched (compressible)")
         self.options.declare("state_tags", default=True, types=bool,
                              desc="tag the state rates for dymos' state discovery")
         self.options.declare("material", default=DEFAULT_MATERIAL, values=tuple(MATERIALS),

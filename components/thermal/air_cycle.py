@@ -191,7 +191,7 @@ class IPPCombustor(om.ExplicitComponent):
     First law (enthalpies from ``T_REF``; the fuel's sensible enthalpy, ~0.1 % of its
     heating value, is neglected): ``mdot_a h_a(T_in) + mdot_f eta_b LHV = mdot_g h_g(TIT)``,
     ``mdot_g = mdot_a + mdot_f``; total pressure falls by ``dP_frac``. Entropy generation with
-    the fuel's exergy taken as its LHV (T2T-SPEC 8 default) and the unburnt fraction lost to
+    the fuel's exergy taken as its LHV (docs/model.md §8 default) and the unburnt fraction lost to
     the dead state:
     ``Sgen = mdot_g s_g(TIT, P_out) - mdot_a s_a(T_in, P_in) + mdot_f LHV (1 - eta_b)/T0``.
 

@@ -1,6 +1,6 @@
-"""APTMS: adaptive power and thermal management (T2T-SPEC 5 and 5.1), without its exchangers.
+"""APTMS: adaptive power and thermal management (docs/model.md §6), without its exchangers.
 
-Architecture (T2T-SPEC 5.1, with the choices below)::
+Architecture (docs/model.md §6.1, with the choices below)::
 
     fan bleed (T_cooling_air, P_cooling_air) --+-- HX1 cold (valve: LCA controller) ---> overboard
                                +-- HX2 cold (scheduled: hx2_ratio * W_acm) -----> overboard
@@ -232,7 +232,7 @@ class AptmsPressures(om.ExplicitComponent):
 
 
 #: Entropy-generation outputs of the group (W/K) and what each covers: with its exchangers'
-#: entropy generation, the subsystem's exergy destruction (T2T-SPEC 8).
+#: entropy generation, the subsystem's exergy destruction (docs/model.md §8).
 APTMS_ENTROPY_SOURCES = {
     "Sgen_lca_load": "LCA avionics heat into the PAO loop",
     "Sgen_lca_reservoir": "LCA PAO reservoir (thermal mass and mixing)",

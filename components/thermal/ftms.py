@@ -1,6 +1,6 @@
-"""FTMS: fuel thermal management (T2T-SPEC 5 and 5.1), without its exchangers, plus the VCS.
+"""FTMS: fuel thermal management (docs/model.md §6), without its exchangers, plus the VCS.
 
-Architecture (T2T-SPEC 5.1, with the choices below)::
+Architecture (docs/model.md §6.1, with the choices below)::
 
     tank (m_fuel, T_tank) -> boost pump -> fuel-cooled loads (actuators/hydraulics, generator,
         FADEC) -> HX4 hot -> split: hx6_fraction -> HX6 cold -+-> engine feed (T_fuel_feed)
@@ -18,8 +18,8 @@ Choices and deviations:
   fraction 0.7257/3.63 of the FTMS PAO flow; the rest bypasses them (fixed splits). With
   these the six design points are mutually consistent (the mixed HX 5 outlet and bypass
   give the 287.6 K HX 4 PAO inlet of the design point).
-* The VCS (an APTMS component in T2T-SPEC) sits on the recirculation line here, because
-  it cools the recirculated fuel; its condenser rejects to fan air, whose flow
+* The VCS (an APTMS component in the original, docs/model.md §6.1) sits on the recirculation
+  line here, because it cools the recirculated fuel; its condenser rejects to fan air, whose flow
   ``W_vcs_air`` goes to the APTMS bleed total (``W_cooling_air_other``). It only cools: its
   controller idles it while the engine-feed fuel is below ``T_fuel_set``.
 * The tank's heat exchange with the skin (at the ram recovery temperature) is optional
@@ -417,7 +417,7 @@ class FtmsFlows(om.ExplicitComponent):
 
 
 #: Entropy-generation outputs of the group (W/K) and what each covers: with its exchangers'
-#: entropy generation, the subsystem's exergy destruction (T2T-SPEC 8).
+#: entropy generation, the subsystem's exergy destruction (docs/model.md §8).
 FTMS_ENTROPY_SOURCES = {
     "Sgen_tank": "fuel tank (recirculation mixing, wall heat)",
     "Sgen_pump": "fuel pumps",

@@ -1,7 +1,7 @@
 """Every generic parameter and default of the thermal subsystems (APTMS and FTMS), in one place.
 
 The values are *generic*: the original model's data are not available, so each default is
-chosen to be consistent with the heat-exchanger design points of T2T-SPEC section 6 (flows,
+chosen to be consistent with the heat-exchanger design points of docs/model.md §7.1 (flows,
 temperatures and duties) and with ordinary practice, and the reason is written next to it.
 A case file overrides any of them with a nested dict, for example::
 
@@ -127,7 +127,7 @@ class PIParams(_Params):
 class LcaParams(_Params):
     """Liquid-cooled avionics loop (PAO, HX 1 hot side)."""
 
-    #: PAO flow, kg/s: constant (T2T-SPEC 5; HX 1 design hot flow).
+    #: PAO flow, kg/s: constant (docs/model.md §6; HX 1 design hot flow).
     pao_flow: float = 1.8144
     #: PAO hold-up of reservoir, lines and cold plates, kg (about 56 L).
     pao_mass: float = 45.0

@@ -73,7 +73,7 @@ class PumpingPower(om.ExplicitComponent):
     * ``'none'`` (a stream whose pressure drop is accounted elsewhere, e.g. bleed air
       through the air cycle).
 
-    A larger pressure drop therefore costs the engines shaft power (T2T-SPEC 9).
+    A larger pressure drop therefore costs the engines shaft power (docs/model.md §10.2).
 
     Inputs
     ------

@@ -1,4 +1,4 @@
-"""Air vehicle subsystem (AVS): point-mass drag-polar vehicle (T2T-SPEC section 3).
+"""Air vehicle subsystem (AVS): point-mass drag-polar vehicle (docs/model.md §4).
 
 Per node: speed and dynamic pressure from Mach and the atmosphere, climb angle from the
 prescribed altitude rate, lift coefficient from the weight, drag coefficient from a

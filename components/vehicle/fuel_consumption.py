@@ -9,8 +9,8 @@ class FuelConsumption(om.ExplicitComponent):
 
     Inputs
     ------
-    fuel_flow_engines : (nn,), kg/s, installed engine fuel flow
-    fuel_flow_ipp : (nn,), kg/s, integrated power package fuel flow
+    W_fuel_engines : (nn,), kg/s, installed engine fuel flow
+    W_fuel_ipp : (nn,), kg/s, integrated power package fuel flow
 
     Outputs
     -------
@@ -24,9 +24,9 @@ class FuelConsumption(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        self.add_input("fuel_flow_engines", val=np.ones(nn), units="kg/s",
+        self.add_input("W_fuel_engines", val=np.ones(nn), units="kg/s",
                        desc="installed engine fuel flow")
-        self.add_input("fuel_flow_ipp", val=np.zeros(nn), units="kg/s", desc="IPP fuel flow")
+        self.add_input("W_fuel_ipp", val=np.zeros(nn), units="kg/s", desc="IPP fuel flow")
         self.add_output("m_fuel_rate", val=-np.ones(nn), units="kg/s",
                         tags=["dymos.state_rate_source:m_fuel", "dymos.state_units:kg"],
                         desc="rate of change of the fuel in the tanks")
@@ -36,14 +36,14 @@ class FuelConsumption(om.ExplicitComponent):
         self.add_output("fuel_used_ipp_rate", val=np.zeros(nn), units="kg/s",
                         tags=["dymos.state_rate_source:fuel_used_ipp", "dymos.state_units:kg"],
                         desc="IPP fuel burn rate")
-        for name in ("fuel_flow_engines", "fuel_flow_ipp"):
+        for name in ("W_fuel_engines", "W_fuel_ipp"):
             self.declare_partials("m_fuel_rate", name, rows=ar, cols=ar, val=-1.0)
         self.declare_partials(
-            "fuel_used_engine_rate", "fuel_flow_engines", rows=ar, cols=ar, val=1.0
+            "fuel_used_engine_rate", "W_fuel_engines", rows=ar, cols=ar, val=1.0
         )
-        self.declare_partials("fuel_used_ipp_rate", "fuel_flow_ipp", rows=ar, cols=ar, val=1.0)
+        self.declare_partials("fuel_used_ipp_rate", "W_fuel_ipp", rows=ar, cols=ar, val=1.0)
 
     def compute(self, inputs, outputs):
-        outputs["m_fuel_rate"] = -(inputs["fuel_flow_engines"] + inputs["fuel_flow_ipp"])
-        outputs["fuel_used_engine_rate"] = inputs["fuel_flow_engines"]
-        outputs["fuel_used_ipp_rate"] = inputs["fuel_flow_ipp"]
+        outputs["m_fuel_rate"] = -(inputs["W_fuel_engines"] + inputs["W_fuel_ipp"])
+        outputs["fuel_used_engine_rate"] = inputs["W_fuel_engines"]
+        outputs["fuel_used_ipp_rate"] = inputs["W_fuel_ipp"]

@@ -7,7 +7,7 @@ import openmdao.api as om
 class SegmentProfile(om.ExplicitComponent):
     """Signals ``y(t) = y_start + (y_end - y_start) t_phase / duration`` and their rates.
 
-    Mission segments are linear ramps in altitude and Mach (T2T-SPEC section 2), and the
+    Mission segments are linear ramps in altitude and Mach (docs/model.md §3.1), and the
     duty-cycle tables are given at segment boundaries, so every prescribed signal is linear
     within a phase: it is exact in any collocation and continuous across phases.
 

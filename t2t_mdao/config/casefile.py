@@ -36,10 +36,12 @@ class Field:
         Kind of the items of a list.
     doc : str
         What the field means (with units).
+    path : bool
+        The field names a file, relative to the folder of the case file that gives it.
     """
 
     def __init__(self, kind, default=REQUIRED, lo=None, hi=None, lo_open=False, hi_open=False,
-                 choices=None, length=None, item=None, doc=""):
+                 choices=None, length=None, item=None, doc="", path=False):
         self.kind = kind
         self.default = default
         self.lo, self.hi, self.lo_open, self.hi_open = lo, hi, lo_open, hi_open
@@ -47,6 +49,7 @@ class Field:
         self.length = length
         self.item = item
         self.doc = doc
+        self.path = path
 
     def range_text(self, name):
         """Human-readable allowed range of this field."""
@@ -155,6 +158,59 @@ def read_toml(path):
         raise UserInputError(f"{path}: malformed TOML: {exc}") from None
     except UnicodeDecodeError as exc:
         raise UserInputError(f"{path}: not a UTF-8 text file ({exc.reason})") from None
+
+
+#: Key of a case file naming the case file it builds on.
+INCLUDE_KEY = "include"
+
+
+def merge_tables(base, override):
+    """``base`` with ``override`` on top: tables merged key by key, other values replaced."""
+    out = dict(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_tables(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _absolute_paths(schema, data, base_dir):
+    """``data`` with every relative file path of a ``path`` field made absolute."""
+    out = dict(data)
+    for key, value in data.items():
+        sub = schema.get(key) if isinstance(schema, dict) else None
+        if isinstance(sub, dict) and isinstance(value, dict):
+            out[key] = _absolute_paths(sub, value, base_dir)
+        elif isinstance(sub, Field) and sub.path and isinstance(value, str) \
+                and not Path(value).is_absolute():
+            out[key] = str(Path(base_dir) / value)
+    return out
+
+
+def resolve_includes(raw, base_dir, schema, where="", chain=()):
+    """A case file's content on top of the case file it includes (``include = "other.toml"``,
+    relative to its folder), recursively.
+
+    Tables merge key by key, any other value of the including file replaces the included
+    one's. File paths keep their meaning: those of an included file in another folder are made
+    absolute. An include that is not a file, or a chain that comes back to a file it has
+    passed, is a :class:`UserInputError`.
+    """
+    if INCLUDE_KEY not in raw:
+        return raw
+    name = raw[INCLUDE_KEY]
+    if not isinstance(name, str) or not name:
+        raise UserInputError(f"{where}include = {name!r} is not allowed; expected the path of a "
+                             f"case file")
+    path = resolve_path(name, base_dir, "include", where).resolve()
+    if path in chain:
+        raise UserInputError(f"{where}include = '{name}' is not allowed: "
+                             f"{' -> '.join(p.name for p in chain + (path,))} is a cycle")
+    parent = resolve_includes(read_toml(path), path.parent, schema, f"{path}: ", chain + (path,))
+    if path.parent != Path(base_dir).resolve():
+        parent = _absolute_paths(schema, parent, path.parent)
+    return merge_tables(parent, {k: v for k, v in raw.items() if k != INCLUDE_KEY})
 
 
 def resolve_path(value, base_dir, field, where=""):

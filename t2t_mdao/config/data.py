@@ -60,7 +60,7 @@ def _number(row, key, path, where, positive=False):
 
 @dataclass
 class DesignPoint:
-    """Design point of one heat exchanger (T2T-SPEC section 6). Side 0 cold, side 1 hot."""
+    """Design point of one heat exchanger (docs/model.md §7.1). Side 0 cold, side 1 hot."""
 
     id: str
     name: str
@@ -143,7 +143,7 @@ class SizingBounds:
 
 
 def read_bounds(path=None):
-    """Read and check ``hx_bounds.csv`` (spec 7.4 and 9)."""
+    """Read and check ``hx_bounds.csv`` (docs/model.md §9 and §10.2)."""
     path = Path(path) if path is not None else data_path("hx_bounds.csv")
     rows = {r["variable"].strip(): r for r in _read_csv(path)}
     lower, upper, start, units, mission = {}, {}, {}, {}, {"fuel": {}, "exergy": {}}
@@ -177,7 +177,7 @@ def read_bounds(path=None):
 
 
 def read_jp8_surrogate(path=None, thermo_path=None):
-    """The JP-8 surrogate of T2T-SPEC 8 with its formation enthalpies and heat capacities.
+    """The JP-8 surrogate of docs/model.md §8 with its formation enthalpies and heat capacities.
 
     Returns
     -------

@@ -12,7 +12,7 @@ one from a parabolic polar plus a transonic drag rise and writes it as data:
   for a thick flying-wing centre body), ``M_crit = M_dd - (0.1/80)^(1/3)`` and Lock's fourth
   power law ``dC_D = 20 (M - M_crit)^4`` above ``M_crit`` (Mason, *Configuration
   Aerodynamics*, ch. 7).
-* ``C_D0`` is the calibration knob of the mission fuel (T2T-SPEC section 3): 0.0072 (a clean
+* ``C_D0`` is the calibration knob of the mission fuel (docs/model.md §4): 0.0072 (a clean
   flying wing; published B-2 estimates are 0.006-0.008) puts the baseline case
   (``cases/baseline.toml``: original lumped exchangers, every thermal system flown) at the
   original model's total fuel, 11,036 kg.

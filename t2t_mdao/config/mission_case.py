@@ -12,7 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
-from t2t_mdao.config.casefile import REQUIRED, Field, read_toml, resolve_path, validate
+from t2t_mdao.config.casefile import (
+    REQUIRED,
+    Field,
+    read_toml,
+    resolve_includes,
+    resolve_path,
+    validate,
+)
 from t2t_mdao.errors import UserInputError
 
 FT = 0.3048  # m per ft
@@ -58,9 +65,10 @@ MISSION_SCHEMA = {
         "description": Field(str, "", doc="free text"),
     },
     "mission": {
-        "profile": Field(str, "data/mission_profile.csv", doc="segment table (T2T-SPEC 2)"),
-        "reps_duty": Field(str, "data/reps_duty.csv", doc="REPS duty cycle"),
-        "hpeas_duty": Field(str, "data/hpeas_duty.csv", doc="HPEAS duty cycle"),
+        "profile": Field(str, "data/mission_profile.csv", path=True,
+                         doc="segment table (docs/model.md §3.1)"),
+        "reps_duty": Field(str, "data/reps_duty.csv", path=True, doc="REPS duty cycle"),
+        "hpeas_duty": Field(str, "data/hpeas_duty.csv", path=True, doc="HPEAS duty cycle"),
         "segments": Field(int, 0, lo=0, hi=1000,
                           doc="fly only the first N segments of the profile (0: all of them); "
                               "for quick studies and the benchmarks"),
@@ -71,13 +79,13 @@ MISSION_SCHEMA = {
                                   "needs 4)"),
         "order": Field(int, 3, choices=(3, 5, 7), doc="Gauss-Lobatto transcription order"),
         "acceleration_term": Field(bool, False,
-                                   doc="add m dV/dt to the thrust requirement (T2T-SPEC 3)"),
+                                   doc="add m dV/dt to the thrust requirement (docs/model.md §4)"),
         "dead_state": Field(str, "local_ambient", choices=("local_ambient", "fixed"),
                             doc="exergy dead state: local ambient or 298.15 K / 101.325 kPa"),
         "fuel_exergy": Field(str, "lhv", choices=("lhv", "surrogate"),
                              doc="fuel flow exergy H*: the LHV or the JP-8 surrogate's Gibbs "
-                                 "energy at the dead state (T2T-SPEC 8)"),
-        "fuel_surrogate": Field(str, "data/jp8_surrogate.csv",
+                                 "energy at the dead state (docs/model.md §8)"),
+        "fuel_surrogate": Field(str, "data/jp8_surrogate.csv", path=True,
                                 doc="surrogate mixture of the 'surrogate' fuel exergy (its "
                                     "formation data: jp8_surrogate_thermo.csv beside it)"),
     },
@@ -87,7 +95,7 @@ MISSION_SCHEMA = {
                                     doc="empty plus payload mass, kg"),
         "m_fuel_initial_kg": Field(float, 25000.0, lo=0.0, hi=5.0e5, lo_open=True,
                                    doc="fuel at the start of the mission, kg"),
-        "drag_polar": Field(str, "data/drag_polar.csv", doc="C_D(Mach, C_L) table"),
+        "drag_polar": Field(str, "data/drag_polar.csv", path=True, doc="C_D(Mach, C_L) table"),
         "CL_max": Field(float, 1.0, lo=0.2, hi=3.0, doc="maximum lift coefficient"),
         "mach_floor": Field(float, 0.05, lo=1e-3, hi=0.3,
                             doc="smooth floor of the aerodynamic Mach number"),
@@ -103,11 +111,11 @@ MISSION_SCHEMA = {
     "hx": {
         "model": Field(str, "transient_osf", choices=("transient_osf", "original_lumped"),
                        doc="heat-exchanger model flown in the mission"),
-        "sizes": Field(str, "data/hx_sizes_global.json",
+        "sizes": Field(str, "data/hx_sizes_global.json", path=True,
                        doc="hx_sizing.json of `t2t size-hx` giving each exchanger's design"),
         "sizing_method": Field(str, "global", choices=("local", "global"),
                                doc="which method's design to take from the sizes file"),
-        "sizing_case": Field(str, "hx_sizing.toml",
+        "sizing_case": Field(str, "hx_sizing.toml", path=True,
                              doc="sizing case: design points, eta_0, material, ntu split"),
     },
     "solver": {
@@ -277,13 +285,24 @@ def read_duty(path, segments):
     return units
 
 
+def read_case_file(path):
+    """The content of a mission case file, with the case files it includes underneath
+    (:func:`~t2t_mdao.config.casefile.resolve_includes`): a dict :func:`load_mission_case`
+    takes (for a case in ``cases/``, whose relative paths it resolves from there)."""
+    path = Path(path)
+    return resolve_includes(read_toml(path), path.parent, MISSION_SCHEMA, f"{path}: ",
+                            chain=(path.resolve(),))
+
+
 def load_mission_case(case):
     """Load and validate a mission case from a TOML path or a dict.
 
     Parameters
     ----------
     case : path-like or dict
-        Dict cases resolve relative paths from the shipped ``cases/`` folder.
+        Dict cases resolve relative paths from the shipped ``cases/`` folder. A case may
+        build on another (``include = "other.toml"``:
+        :func:`~t2t_mdao.config.casefile.resolve_includes`).
 
     Returns
     -------
@@ -296,7 +315,8 @@ def load_mission_case(case):
         raw, base, where, path = case, cases_dir(), "case: ", None
     else:
         path = Path(case)
-        raw, base, where = read_toml(path), path.parent, f"{path}: "
+        raw, base, where = read_case_file(path), path.parent, f"{path}: "
+    raw = resolve_includes(raw, base, MISSION_SCHEMA, where)  # a dict's include
     data = validate(MISSION_SCHEMA, raw, where=where, allow_extra=True)
     for key in raw:
         if key not in MISSION_SCHEMA and key not in EXTRA_SECTIONS:

@@ -24,7 +24,7 @@ SIZING_SCHEMA = {
                            doc="CSV of design points, relative to the case file"),
     "bounds": Field(str, "data/hx_bounds.csv", doc="CSV of bounds and start point"),
     "fin_efficiency": Field(str, "fixed", choices=FIN_EFFICIENCY_MODES,
-                            doc="fixed eta_0 or straight-fin efficiency (spec 7.6)"),
+                            doc="fixed eta_0 or straight-fin efficiency (docs/model.md §7.5)"),
     "eta_0": Field(float, DEFAULT_ETA_0, lo=0.0, hi=1.0, lo_open=True,
                    doc="overall surface efficiency when fixed"),
     "material": Field(str, DEFAULT_MATERIAL, choices=tuple(MATERIALS), doc="core material"),

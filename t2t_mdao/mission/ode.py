@@ -119,10 +119,10 @@ class ThrustSplit(om.ExplicitComponent):
 
 
 #: Promoted outputs of the engine system: (engine output, ODE name).
-ENGINE_OUTPUTS = (("fuel_flow_total", "fuel_flow_engines"), ("thrust_total", "thrust"),
+ENGINE_OUTPUTS = (("fuel_flow_total", "W_fuel_engines"), ("thrust_total", "thrust"),
                   ("thrust_max_total", "thrust_max"), ("thrust_idle_total", "thrust_idle"),
                   ("thrust_shortfall_total", "thrust_shortfall"), ("oil_heat", "oil_heat"),
-                  ("S_gen_installed", "S_gen_PS"),
+                  ("S_gen_installed", "Sgen_engines"),
                   ("exhaust_exergy_installed", "exhaust_exergy_PS"),
                   ("Tt13", "T_fan_exit"), ("Pt13", "P_fan_exit"),
                   ("Tt3", "T_hpc_exit"), ("Pt3", "P_hpc_exit"), ("T4", "T4"), ("TSFC", "TSFC"),
@@ -143,7 +143,8 @@ AIRCRAFT_COUPLINGS = (
                                            "profile needs"),
     ("thrust_req", "thrust_req", "thrust split -> engines: thrust required of each engine"),
     ("P_offtake", "P_offtake", "REPS -> engines: generator shaft power taken from each engine"),
-    ("fuel_flow_engines", "fuel_flow_engines", "engines -> fuel accounting: engine fuel flow"),
+    ("W_fuel_engines", "W_fuel_engines", "engines -> fuel accounting, exergy balance, FTMS: "
+                                         "engine fuel flow"),
 )
 
 #: ... and those of the thermal subsystems (APTMS, FTMS, the exchangers' fans and pumps).
@@ -161,11 +162,10 @@ THERMAL_COUPLINGS = (
                                               "engine"),
     # fuel: the engines burn the FTMS's fuel at its feed temperature; the IPP's fuel is drawn
     # through the same system; the engines' bearing heat goes to the fuel-oil loop (HX 6)
-    ("fuel_flow_engines", "W_fuel_engines", "engines -> FTMS: engine fuel flow"),
     ("T_fuel_feed", "T_fuel", "FTMS -> engines: fuel temperature at the engines"),
     ("oil_heat", "Q_bearing", "engines -> FTMS: bearing heat into the oil loop"),
-    ("W_fuel_ipp", "W_fuel_ipp", "APTMS -> FTMS: IPP fuel flow"),
-    ("W_fuel_ipp", "fuel_flow_ipp", "APTMS -> fuel accounting: IPP fuel flow"),
+    ("W_fuel_ipp", "W_fuel_ipp", "APTMS -> FTMS, fuel accounting, exergy balance: IPP fuel "
+                                 "flow"),
     # electrical power: the IPP generator carries its share of the load; the generators'
     # heat goes into the fuel; pumps, fans and the VCS are electrical loads
     ("P_ipp_load", "P_ipp_load", "REPS -> APTMS: IPP generator load (sets the IPP fuel flow)"),
@@ -243,8 +243,8 @@ class T2TMissionODE(om.Group):
     engine_builder : callable
         ``engine_builder(num_nodes, case) -> (om.System, promoted outputs)``; the system
         takes the promoted inputs T_amb, P_amb, mach, thrust_req, W_bleed_fan, W_bleed_hpc,
-        P_offtake (per engine) and T_fuel, and promotes (at least) fuel_flow_engines,
-        thrust, thrust_max, thrust_idle, thrust_shortfall, S_gen_PS and exhaust_exergy_PS
+        P_offtake (per engine) and T_fuel, and promotes (at least) W_fuel_engines,
+        thrust, thrust_max, thrust_idle, thrust_shortfall, Sgen_engines and exhaust_exergy_PS
         (installed totals).
         Default: :func:`turbofan_builder`.
     """
@@ -325,12 +325,12 @@ class T2TMissionODE(om.Group):
                 self.nonlinear_solver = newton
                 self.linear_solver = om.DirectSolver()
         self.add_subsystem("fuel", FuelConsumption(num_nodes=nn), promotes_inputs=["*"])
-        # exergy (T2T-SPEC 8): fuel exergy, subsystem destruction, the vehicle balance
+        # exergy (docs/model.md §8): fuel exergy, subsystem destruction, the vehicle balance
         self.add_subsystem("fuel_exergy", FuelExergy(
             num_nodes=nn, model=d["mission"]["fuel_exergy"], surrogate=case.fuel_surrogate),
             promotes=["*"])
         self.add_subsystem("exergy_ps", SubsystemExergyDestruction(
-            num_nodes=nn, name="PS", terms={"S_gen_PS": "entropy generation of the engines' "
+            num_nodes=nn, name="PS", terms={"Sgen_engines": "entropy generation of the engines' "
                                                          "components (installed)"}),
             promotes=["*"])
         if thermal:

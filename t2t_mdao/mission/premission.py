@@ -1,6 +1,6 @@
 """Pre-mission group: the six heat exchangers sized at their design points.
 
-The mission design vector of T2T-SPEC section 9 lives here: ``s_cold``, ``s_hot`` (mm) and
+The mission design vector of docs/model.md §10.2 lives here: ``s_cold``, ``s_hot`` (mm) and
 ``L`` (m) of each exchanger, 18 values, as outputs of the ``design`` IndepVarComp
 (``hx<id>_s`` of shape 2 and ``hx<id>_L``). The other fin dimensions are held at the
 exchanger's per-HX optimum (read from an ``hx_sizing.json`` produced by ``t2t size-hx``).

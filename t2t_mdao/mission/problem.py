@@ -133,7 +133,7 @@ THERMAL_EXERGY_TOTALS = {
 
 
 def _add_exergy_totals(prob, case, thermal):
-    """Mission integrals of the exergy rates (``exergy.<name>``, J; T2T-SPEC 8)."""
+    """Mission integrals of the exergy rates (``exergy.<name>``, J; docs/model.md §8)."""
     from t2t_mdao.components.mission_aggregates import MissionIntegral, segment_weights
 
     totals = {**EXERGY_TOTALS, **(THERMAL_EXERGY_TOTALS if thermal is not None else {})}

@@ -5,7 +5,7 @@ case it knows what it adds at every node of the ODE, which states it has (with t
 scaling and whether they start at equilibrium), which static parameters the exchangers read
 from the pre-mission sizing, which outputs to record, and which limits can be constrained.
 
-Its couplings with the rest of the aircraft (T2T-SPEC 5, 9), made in the ODE's coupling
+Its couplings with the rest of the aircraft (docs/model.md §6.1, §10.2), made in the ODE's coupling
 table (:data:`~t2t_mdao.mission.ode.THERMAL_COUPLINGS`, ``t2t_mdao/mission/ode.py``):
 
 * HPC bleed of the air cycle and the IPP is taken from the engines (costs fuel), through a
@@ -20,11 +20,11 @@ table (:data:`~t2t_mdao.mission.ode.THERMAL_COUPLINGS`, ``t2t_mdao/mission/ode.p
 * IPP fuel counts in the mission fuel; engine-bearing heat (one engine's loop, HX 6) and
   the fuel temperature at the engines close the loop with the propulsion model.
 
-Deviation from T2T-SPEC 5.1 (documented in the case files): the reference architecture
-takes the HX 1-3 cooling air from the fan exit, but this engine's fan pressure ratio (3.3)
-puts fan-exit air at 350 K in cruise and 430 K at sea level, while the design points'
-cooling-air inlets (270-284 K) are ram-air total temperatures near 20 kft, M 0.7-0.8. The
-default is therefore ram air; ``cooling_air = "fan_bleed"`` restores the reference.
+Deviation from the original (docs/model.md §6.1, and in the case files): the reference
+architecture takes the HX 1-3 cooling air from the fan exit, but this engine's fan pressure
+ratio (3.3) puts fan-exit air at 350 K in cruise and 430 K at sea level, while the design
+points' cooling-air inlets (270-284 K) are ram-air total temperatures near 20 kft, M 0.7-0.8.
+The default is therefore ram air; ``cooling_air = "fan_bleed"`` restores the reference.
 """
 
 import openmdao.api as om
@@ -193,7 +193,7 @@ class ThermalSystem:
         Returns ``{parameter name: (ODE input, source in the problem, shape, units)}``.
         """
         out = {}
-        from t2t_mdao.components.hx.transient import STATIC_INPUTS
+        from t2t_mdao.components.hx.interface import STATIC_INPUTS
 
         units = {k: v[1] for k, v in STATIC_INPUTS.items()}
         units["m_hx"] = "kg"
@@ -298,7 +298,7 @@ class ThermalSystem:
             forces=("F_ram_drag",)), promotes=["*"])
 
     def add_exergy(self, ode, nn):
-        """Entropy generation and exergy destruction of the APTMS and FTMS (T2T-SPEC 8).
+        """Entropy generation and exergy destruction of the APTMS and FTMS (docs/model.md §8).
 
         Each is the sum of its components' entropy generation (:data:`SUBSYSTEM_SOURCES`) and
         its exchangers' (``hx<id>.Sgen``), times the dead-state temperature.

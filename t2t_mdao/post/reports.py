@@ -23,7 +23,7 @@ MISSION_PLOTS = {
         ("thrust_required", "kN", "required", 1.0), ("thrust", "kN", "delivered", 1.0),
         ("thrust_max", "kN", "available (max)", 1.0), ("thrust_idle", "kN", "idle", 1.0)]),
     "fuel_flow": ("Fuel flow", "fuel flow, kg/s", [
-        ("fuel_flow_engines", "kg/s", "engines", 1.0), ("fuel_flow_ipp", "kg/s", "IPP", 1.0)]),
+        ("W_fuel_engines", "kg/s", "engines", 1.0), ("W_fuel_ipp", "kg/s", "IPP", 1.0)]),
     "fuel_used": ("Fuel used", "fuel, kg", [
         ("fuel_used_engine", "kg", "engines", 1.0), ("fuel_used_ipp", "kg", "IPP", 1.0)]),
     # thermal runs (skipped when the series are not recorded)
@@ -43,7 +43,7 @@ MISSION_PLOTS = {
         (f"hx{i}_T_out", "K", f"HX {i}", 1.0, 0) for i in "123456"]),
     "hx_outlet_hot": ("Heat-exchanger hot-side outlet temperatures", "temperature, K", [
         (f"hx{i}_T_out", "K", f"HX {i}", 1.0, 1) for i in "123456"]),
-    # exergy (T2T-SPEC 8)
+    # exergy (docs/model.md §8)
     "exergy_destruction_rate": ("Exergy destruction rate by subsystem", "rate, MW",
                                 [("Xdot_des_total", "MW", "total (Riggins)", 1.0)]
                                 + [(f"Xdot_des_{s}", "MW", s, 1.0)
@@ -153,7 +153,7 @@ def plot_exergy(case, out_dir, phases=None):
     """Cumulative exergy destruction by subsystem and the dead-state comparison (PNG names).
 
     The dead-state plot draws the vehicle's total destruction rate ``T0 S_gen,vehicle`` for
-    both dead states of T2T-SPEC 8: the entropy generation is the run's; only ``T0``
+    both dead states of docs/model.md §8: the entropy generation is the run's; only ``T0``
     changes (local ambient or 298.15 K).
     """
     plt = pyplot()

@@ -1,4 +1,4 @@
-"""Per-HX minimum-mass sizing studies (T2T-SPEC 7.4): local and global methods.
+"""Per-HX minimum-mass sizing studies (docs/model.md §9): local and global methods.
 
 Problem, per exchanger: minimize the core mass over the five fin dimensions of both sides
 and the core length (11 variables) subject to ``1 Pa <= dP <= 30 kPa`` on both sides, at the

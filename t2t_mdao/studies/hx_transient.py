@@ -1,6 +1,6 @@
-"""Single-exchanger transient study (T2T-SPEC 7.5): one sized HX in a dymos phase.
+"""Single-exchanger transient study (docs/model.md §7.6): one sized HX in a dymos phase.
 
-The exchanger (any of the six design points, geometry from the global sizing of spec 7.4)
+The exchanger (any of the six design points, geometry from the global sizing of docs/model.md §9)
 starts at its design-point steady state and is driven over 600 s by smooth ramps of the hot
 inlet temperature and hot mass flow (C2 "smootherstep" ramps, so that GaussLobatto, which
 does not damp fast modes, sees no steps). The phase is GaussLobatto order 3 with
@@ -27,10 +27,10 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import film_coefficient, side_properties
+from t2t_mdao.components.hx.interface import STATIC_INPUTS
 from t2t_mdao.components.hx.lumped import LumpedHX, lumped_hx_steady_state
 from t2t_mdao.components.hx.transient import (
     DEFAULT_N_AXIAL,
-    STATIC_INPUTS,
     TransientOSFHX,
     _saturate,
     resolve_dynamic,
@@ -92,7 +92,7 @@ def sized_geometry(dp, design, settings=None, bounds=None):
 
 
 def global_sizing_geometry(hx_id, case=None):
-    """Run the global sizing (spec 7.4) of exchanger ``hx_id``.
+    """Run the global sizing (docs/model.md §9) of exchanger ``hx_id``.
 
     Returns
     -------

@@ -1,4 +1,5 @@
-"""Mission-integrated design optimization of the six exchangers (``t2t optimize``, T2T-SPEC 9).
+"""Mission-integrated design optimization of the six exchangers (``t2t optimize``,
+docs/model.md §10.2).
 
 Design variables: ``s_cold``, ``s_hot`` and ``L`` of each exchanger (18 values, the
 ``pre_mission.design`` outputs; the other fin dimensions stay at their per-HX optimum).
@@ -51,7 +52,8 @@ from t2t_mdao.studies.run import (
 )
 
 OBJECTIVES = ("fuel", "exergy")
-#: Default bounds of each objective (T2T-SPEC 9): fin channel width s (mm), core length L (m).
+#: Default bounds of each objective (docs/model.md §10.2): fin channel width s (mm), core
+#: length L (m).
 DEFAULT_BOUNDS = {"fuel": {"s": (0.83, 2.08), "L": (0.05, 2.5)},
                   "exergy": {"s": (0.83, 1.0), "L": (0.05, 1.5)}}
 #: Objective scaling (the optimizer sees ~1): the mission's order of magnitude.

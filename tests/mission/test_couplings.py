@@ -8,13 +8,12 @@ leaves out).
 """
 
 import re
-import tomllib
 
 import openmdao.api as om
 import pytest
 
 from t2t_mdao.config.data import cases_dir
-from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.config.mission_case import load_mission_case, read_case_file
 from t2t_mdao.mission.ode import (
     AIRCRAFT_COUPLINGS,
     COOLING_AIR_COUPLINGS,
@@ -37,7 +36,7 @@ PORT = re.compile(r"hx\d[._]")
 
 
 def _ode_problem(case_name, cooling_air=None):
-    data = tomllib.loads((cases_dir() / f"{case_name}.toml").read_text())
+    data = read_case_file(cases_dir() / f"{case_name}.toml")
     if cooling_air is not None:
         data["thermal"]["cooling_air"] = cooling_air
     case = load_mission_case(data)

@@ -16,9 +16,8 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from t2t_mdao.config.casefile import read_toml
 from t2t_mdao.config.data import cases_dir
-from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.config.mission_case import load_mission_case, read_case_file
 from t2t_mdao.studies.run import run_case
 
 from helpers import solved_mission
@@ -28,7 +27,7 @@ SHORT_SEGMENTS = 3
 
 
 def _solved(overrides=None, segments=0):
-    data = read_toml(CASE)
+    data = read_case_file(CASE)
     data["mission"]["segments"] = segments
     for section, values in (overrides or {}).items():
         data.setdefault(section, {}).update(values)

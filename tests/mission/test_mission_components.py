@@ -63,8 +63,8 @@ def test_electrical_power_balance():
 
 
 def test_fuel_consumption():
-    prob = _run(FuelConsumption(num_nodes=NN), fuel_flow_engines=np.linspace(1, 2, NN),
-                fuel_flow_ipp=0.05)
+    prob = _run(FuelConsumption(num_nodes=NN), W_fuel_engines=np.linspace(1, 2, NN),
+                W_fuel_ipp=0.05)
     assert_near_equal(prob["m_fuel_rate"], -(np.linspace(1, 2, NN) + 0.05), 1e-14)
 
 

@@ -18,8 +18,8 @@ import json
 import numpy as np
 import pytest
 
-from t2t_mdao.config.casefile import read_toml
 from t2t_mdao.config.data import cases_dir
+from t2t_mdao.config.mission_case import read_case_file
 from t2t_mdao.mission.problem import simulate_bdf
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.studies.run import run_case
@@ -32,7 +32,7 @@ SHORT_SEGMENTS = 2
 
 def short_case_data(case="integrated.toml", **sections):
     """A case's data flying only the first segments of the profile (``mission.segments``)."""
-    data = read_toml(cases_dir() / case)
+    data = read_case_file(cases_dir() / case)
     data["mission"]["segments"] = SHORT_SEGMENTS
     for section, values in sections.items():
         data.setdefault(section, {}).update(values)

@@ -1,4 +1,4 @@
-"""Per-HX minimum-mass sizing (spec 7.4): local vs global, seeds, recorders."""
+"""Per-HX minimum-mass sizing (docs/model.md §9): local vs global, seeds, recorders."""
 
 import json
 

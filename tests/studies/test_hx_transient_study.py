@@ -1,4 +1,5 @@
-"""Single-HX transient study (spec 7.5): dymos GaussLobatto phase vs scipy BDF re-integration."""
+"""Single-HX transient study (docs/model.md §7.6): dymos GaussLobatto phase vs SciPy BDF
+re-integration."""
 
 import json
 

@@ -171,7 +171,8 @@ def test_cli_bad_optimize_field_is_one_line_exit_2(tmp_path, capsys):
     case = cases_dir() / "optimize_fuel.toml"
     bad = tmp_path / "bad.toml"
     bad.write_text(text.replace('"data/', f'"{case.parent}/data/').replace(
-        '"hx_sizing.toml"', f'"{case.parent}/hx_sizing.toml"'))
+        '"hx_sizing.toml"', f'"{case.parent}/hx_sizing.toml"').replace(
+        'include = "', f'include = "{case.parent}/'))
     out = tmp_path / "out"
     rc = main(["optimize", str(bad), "--out", str(out)])
     err = capsys.readouterr().err

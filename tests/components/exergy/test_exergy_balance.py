@@ -18,7 +18,7 @@ from t2t_mdao.mission.ode import phase_grids
 from helpers import component_problem
 
 NN = 5
-FLIGHT = dict(fuel_flow_engines=np.linspace(1.0, 3.0, NN), fuel_flow_ipp=np.linspace(0.0, 0.02, NN),
+FLIGHT = dict(W_fuel_engines=np.linspace(1.0, 3.0, NN), W_fuel_ipp=np.linspace(0.0, 0.02, NN),
               H_star=4.4e7, V=np.linspace(150, 240, NN), V_rate=np.linspace(-0.5, 0.5, NN),
               h_rate=np.linspace(-10, 15, NN), mass=np.linspace(1.2e5, 1.0e5, NN),
               T_amb=np.linspace(288.0, 217.0, NN), Xdot_des_PS=2e7, Xdot_des_AVS=1e7,
@@ -32,7 +32,7 @@ def test_vehicle_balance_closes_and_partials(acceleration_term, dead_state):
     prob = component_problem(
         VehicleExergyBalance(num_nodes=NN, acceleration_term=acceleration_term), T0=T0, **FLIGHT
     )
-    m, V, mf = FLIGHT["mass"], FLIGHT["V"], FLIGHT["fuel_flow_engines"] + FLIGHT["fuel_flow_ipp"]
+    m, V, mf = FLIGHT["mass"], FLIGHT["V"], FLIGHT["W_fuel_engines"] + FLIGHT["W_fuel_ipp"]
     power = m * G0 * FLIGHT["h_rate"] + (m * V * FLIGHT["V_rate"] if acceleration_term else 0.0)
     assert_near_equal(prob["P_mech"], power, 1e-14)
     assert_near_equal(prob["Xdot_fuel"], mf * (FLIGHT["H_star"] + 0.5 * V**2), 1e-14)

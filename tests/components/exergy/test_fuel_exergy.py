@@ -1,4 +1,5 @@
-"""Fuel exergy H*: LHV default and the JP-8 surrogate Gibbs-energy formulation (spec 8)."""
+"""Fuel exergy H*: LHV default and the JP-8 surrogate Gibbs-energy formulation (docs/model.md
+§8.2)."""
 
 import numpy as np
 import openmdao.api as om

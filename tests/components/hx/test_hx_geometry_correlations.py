@@ -1,4 +1,4 @@
-"""Plate-fin geometry (spec 7.1) and the Manglik-Bergles correlations (spec 7.2)."""
+"""Plate-fin geometry and the Manglik-Bergles correlations (docs/model.md §7.2, §7.3)."""
 
 import numpy as np
 import openmdao.api as om

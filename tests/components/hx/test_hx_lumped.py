@@ -1,4 +1,5 @@
-"""The original lumped exchanger (spec 7.7): closed form, entropy, interface, derivatives."""
+"""The original lumped exchanger (docs/model.md §7.9): closed form, entropy, interface,
+derivatives."""
 
 import numpy as np
 import openmdao.api as om
@@ -7,8 +8,9 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from scipy.integrate import solve_ivp
 
 from t2t_mdao.components.constants import MATERIALS, SIDES
+from t2t_mdao.components.hx.interface import STATIC_INPUTS
 from t2t_mdao.components.hx.lumped import LumpedHX, lumped_hx_states, lumped_hx_steady_state
-from t2t_mdao.components.hx.transient import STATIC_INPUTS, TransientOSFHX
+from t2t_mdao.components.hx.transient import TransientOSFHX
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.config.data import read_design_points
 
@@ -59,7 +61,7 @@ def test_partials_against_complex_step(fluids, dynamic, capacitance):
 
 
 def _closed_form(dp):
-    """Spec 7.7 at steady state, written out independently of the model code."""
+    """docs/model.md §7.9 at steady state, written out independently of the model code."""
     hA, C = np.zeros(2), np.zeros(2)
     for x, (name, n) in enumerate(zip(dp.fluids, (0.4, 0.3))):
         f = get_fluid(name)
@@ -75,7 +77,7 @@ def _closed_form(dp):
 
 @pytest.mark.parametrize("hx_id", list(POINTS))
 def test_steady_state_equals_its_closed_form(hx_id):
-    # (1) the quasi-steady variant (constant c_p, the closed form of T2T-SPEC 7.7) equals
+    # (1) the quasi-steady variant (constant c_p, the closed form of docs/model.md §7.9) equals
     # the spec's equations written out here (1e-12: the same arithmetic in another order),
     # and the component reproduces it; (2) with outlet states the fluid balances carry the
     # real enthalpy flux: the steady state solves them (rates below 1e-9 of the rate scale
@@ -202,7 +204,8 @@ def test_interface_matches_the_transient_model():
 
 
 def test_lumped_runs_hotter_than_the_osf_model_at_the_design_point():
-    # spec 7.7: "this model lets temperatures run unrealistically high": with Dittus-Boelter
+    # the original (docs/model.md §7.9): "this model lets temperatures run unrealistically
+    # high": with Dittus-Boelter
     # on the laminar PAO side of HX 1 the duty is far below the design duty and the PAO
     # leaves hotter (qualitative check: more than 10 K hotter, duty below 60 %)
     dp = POINTS["1"]

@@ -1,4 +1,4 @@
-"""The sizing algorithm (spec 7.3) against the physics it must satisfy."""
+"""The sizing algorithm (docs/model.md §7.4) against the physics it must satisfy."""
 
 import numpy as np
 import openmdao.api as om
@@ -93,7 +93,7 @@ def test_equal_ntu_split_is_the_originals_rule_and_oversizes():
 
 
 def test_pressure_drop_matches_the_originals_fixed_point_relations():
-    # G = sqrt(2 rho dP j / (f Pr^(2/3) N)) holds at the solution (spec 7.3 step 5)
+    # G = sqrt(2 rho dP j / (f Pr^(2/3) N)) holds at the solution (docs/model.md §7.4 step 5)
     prob, _ = _sizing_problem("1")
     G = prob["mdot"] / prob["A_c"]
     Pr = prob["cp"] * prob["mu"] / prob["k"]

@@ -1,4 +1,5 @@
-"""Transient multi-node OSF counter-flow exchanger (spec 7.5, 8): physics and derivatives."""
+"""Transient multi-node OSF counter-flow exchanger (docs/model.md §7.6, §8.4): physics and
+derivatives."""
 
 import numpy as np
 import openmdao.api as om
@@ -13,6 +14,7 @@ from t2t_mdao.components.hx.film_correlations import (
     laminar_nusselt_rectangular,
     manglik_bergles_nusselt,
 )
+from t2t_mdao.components.hx.interface import STATIC_INPUTS
 from t2t_mdao.components.hx.thermo import (
     cp_polynomial,
     cp_polynomials,
@@ -22,7 +24,6 @@ from t2t_mdao.components.hx.thermo import (
     x_minus_log1p,
 )
 from t2t_mdao.components.hx.transient import (
-    STATIC_INPUTS,
     TransientOSFHX,
     ZeroRates,
     default_dynamic,
@@ -74,7 +75,7 @@ class ConstantFluid(Fluid):
 
 
 class FrozenPropertyFluid(ConstantFluid):
-    """A real fluid with its properties frozen where the sizing evaluates them (spec 7.3).
+    """A real fluid with its properties frozen where the sizing evaluates them (docs/model.md §7.4).
 
     c_p, k and rho at the inlet temperature, mu at the mean of inlet and approximate outlet.
     """
@@ -142,7 +143,7 @@ def _random_state(prob, rng, nn, n, fluids, T_in=(280.0, 330.0), mdot=(3.0, 1.5)
 
 @pytest.fixture(scope="module")
 def sized():
-    """Geometry of the six exchangers at their shipped global optima (spec 7.4)."""
+    """Geometry of the six exchangers at their shipped global optima (docs/model.md §9)."""
     return {hx_id: shipped_global_geometry(hx_id) for hx_id in HX_IDS}
 
 
@@ -396,7 +397,7 @@ def test_wall_step_response_is_first_order_with_the_wall_time_constant():
 # the six design points
 # ------------------------------------------------------------------------------------------
 def _frozen_fluids(dp):
-    """Each side's fluid with the sizing's property temperatures (spec 7.3 step 1)."""
+    """Each side's fluid with the sizing's property temperatures (docs/model.md §7.4 step 1)."""
     sign = np.array([1.0, -1.0])
     out = []
     for x, name in enumerate(dp.fluids):

@@ -1,0 +1,81 @@
+"""The interface both mission models of an exchanger share.
+
+:class:`~t2t_mdao.components.hx.transient.TransientOSFHX` (multi-node, offset-strip fins) and
+:class:`~t2t_mdao.components.hx.lumped.LumpedHX` (the original's lumped model) are
+interchangeable in the mission (``[hx] model`` / ``[thermal] models``): both read the node
+inputs of :data:`NODE_INPUTS` and the sizing outputs of :data:`STATIC_INPUTS` (or a subset,
+:meth:`HXModel.static_inputs`), give the outputs ``T_out``, ``Q``, ``dP``, ``dP_P_in``,
+``Sgen`` and ``Xdot_des`` per node, and implement :class:`HXModel`: their states, their
+static inputs and their steady state for given inlet conditions (the start of a mission
+and, with ``[thermal] hx_dynamics = "quasi_steady"``, every node's solution).
+
+Side index 0 is the cold stream, 1 the hot stream, in every ``(..., 2)`` array.
+"""
+
+from t2t_mdao.components.constants import DEFAULT_ETA_0, P_STD
+
+#: Static inputs (sizing outputs): name -> (shape, units, default, description).
+STATIC_INPUTS = {  # defaults: the globally sized HX 1 (PAO-air) at its design point
+    "A_s": ((2,), "m**2", [57.0, 32.7], "heat-transfer area of each side"),
+    "A_c": ((2,), "m**2", [0.0701, 0.0392], "free-flow area of each side"),
+    "D_h": ((2,), "m", [1.52e-3, 1.48e-3], "hydraulic diameter of each side"),
+    "alpha": ((2,), None, [0.0783, 0.0783], "fin aspect ratio s/h of each side"),
+    "delta": ((2,), None, [0.0158, 0.0417], "fin ratio t_f/l of each side"),
+    "gamma": ((2,), None, [0.120, 0.120], "fin ratio t_f/s of each side"),
+    "eta_0": ((2,), None, [DEFAULT_ETA_0, DEFAULT_ETA_0], "overall surface efficiency"),
+    "L": ((1,), "m", [0.308], "core length in the flow direction"),
+    "m_metal": ((1,), "kg", [20.6], "metal mass of the core"),
+    "m_fluid": ((2,), "kg", [0.0268, 9.39], "fluid hold-up of each side in the core"),
+}
+#: Per-node inputs: name -> (shape after num_nodes, units, default, description).
+NODE_INPUTS = {
+    "T_in": ((2,), "K", [284.45, 321.56], "inlet temperature of each side"),
+    "mdot": ((2,), "kg/s", [5.1021, 1.8144], "mass flow of each side"),
+    "P_in": ((2,), "Pa", [P_STD, P_STD], "inlet pressure of each side"),
+    "T0": ((), "K", 288.15, "dead-state temperature of the exergy balance"),
+}
+#: Start value of every temperature the models solve for, K.
+T_GUESS = 300.0
+
+
+class HXModel:
+    """What a mission exchanger model declares (a mixin of its OpenMDAO system).
+
+    The thermal builder (``t2t_mdao/mission/thermal.py``) uses only these methods and the
+    names of this module: states become dymos states (or, quasi-steady, implicit outputs
+    with zero rates), static inputs trajectory parameters fed by the pre-mission sizing.
+    """
+
+    def state_info(self):
+        """The model's states: ``{name: {"rate_source", "shape", "units", "ref",
+        "defect_ref"}}``, names local to the model."""
+        raise NotImplementedError
+
+    def static_inputs(self):
+        """Names of the static (sizing) inputs the model reads, keys of
+        :data:`STATIC_INPUTS` (or of the model's own additions)."""
+        raise NotImplementedError
+
+    def steady_state(self, geometry, T_in, mdot, P_in=None, T0=None, return_outputs=False):
+        """The model's steady states for given inlet conditions.
+
+        Parameters
+        ----------
+        geometry : dict
+            Static inputs by name.
+        T_in, mdot : (2,) or (m, 2) arrays
+            Inlet temperatures (K) and mass flows (kg/s) of both sides, at one or ``m``
+            operating points.
+        P_in : (2,) or (m, 2) array, optional
+            Inlet pressures, Pa (1 atm by default).
+        T0 : float or (m,) array, optional
+            Dead-state temperature, K, for models whose returned outputs need it.
+        return_outputs : bool
+            Also return the model's outputs at the steady state under ``"outputs"``.
+
+        Returns
+        -------
+        dict
+            ``{state name: value}`` (shapes of :meth:`state_info`, with a leading ``m``).
+        """
+        raise NotImplementedError
