@@ -20,6 +20,7 @@ from t2t_mdao.config.casefile import (
     resolve_path,
     validate,
 )
+from t2t_mdao.config.optimize_case import OPTIMIZE_SCHEMA
 from t2t_mdao.errors import UserInputError
 
 FT = 0.3048  # m per ft
@@ -352,5 +353,6 @@ def load_mission_case(case):
                        duty_units=units, path=path, fuel_surrogate=surrogate)
 
 
-#: Sections other modules validate themselves: name -> the module that does.
-EXTRA_SECTIONS = {"optimize": "t2t_mdao.studies.optimize (OPTIMIZE_SCHEMA)"}
+#: Sections a mission case may hold that the study reading them validates (with its
+#: command-line overrides): name -> schema.
+EXTRA_SECTIONS = {"optimize": OPTIMIZE_SCHEMA}

@@ -131,7 +131,7 @@ SEE_BELOW = {"thermal.parameters": "Thermal parameters", "engine.parameters": "E
 
 def field_row(name, spec, section=""):
     """The table row of one :class:`Field` named ``name`` (its key in table ``section``)."""
-    kind = _type_name(spec.kind)
+    kind = "file path" if spec.path else _type_name(spec.kind)
     if spec.kind is list:
         kind = f"list of {_type_name(spec.item)}" if spec.item is not None else "list"
         if spec.length is not None:
@@ -279,7 +279,10 @@ MISSION_INTRO = """\
 
 `cases/mission.toml`, `baseline.toml`, `integrated.toml`, `optimize_*.toml`: read by `t2t run`
 and `t2t optimize` (`t2t_mdao.config.mission_case.load_mission_case`, `MISSION_SCHEMA`). Data
-files are named relative to the case file.
+files (`file path` fields) are named relative to the case file. A case builds on another with
+a top-level `include = "other.toml"` (relative to the including file): every field of that
+case, then the including file's own fields on top, tables merged field by field; the included
+file's paths keep their folder.
 """
 
 SIZING_INTRO = """\
@@ -312,18 +315,13 @@ value outside its range stops the run.
 """
 
 
-def _extra_section(name, where):
-    return (f"### `[{name}]`\n\nValidated by `{where}`, outside the configuration layer "
-            f"(which cannot import it): its fields are documented there.\n")
-
-
 def case_reference():
     """The case-field reference: Markdown, one section per table, one row per field."""
     parts = [TITLE, MISSION_INTRO]
     for key, section in MISSION_SCHEMA.items():
         parts.extend(schema_sections(section, key))
-    for name, where in EXTRA_SECTIONS.items():
-        parts.append(_extra_section(name, where))
+    for name, schema in EXTRA_SECTIONS.items():
+        parts.extend(schema_sections(schema, name))
     parts.append(SIZING_INTRO)
     parts.extend(schema_sections(SIZING_SCHEMA, "hx_sizing"))
     parts.append(THERMAL_INTRO)

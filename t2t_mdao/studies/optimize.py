@@ -29,8 +29,9 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.config.casefile import Field, validate
+from t2t_mdao.config.casefile import validate
 from t2t_mdao.config.mission_case import MissionCase, load_mission_case
+from t2t_mdao.config.optimize_case import DEFAULT_BOUNDS, OPTIMIZE_SCHEMA
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.mission.premission import HX_DESIGN_VARIABLES
 from t2t_mdao.mission.problem import (
@@ -51,39 +52,9 @@ from t2t_mdao.studies.run import (
     write_run_files,
 )
 
-OBJECTIVES = ("fuel", "exergy")
-#: Default bounds of each objective (docs/model.md §10.2): fin channel width s (mm), core
-#: length L (m).
-DEFAULT_BOUNDS = {"fuel": {"s": (0.83, 2.08), "L": (0.05, 2.5)},
-                  "exergy": {"s": (0.83, 1.0), "L": (0.05, 1.5)}}
 #: Objective scaling (the optimizer sees ~1): the mission's order of magnitude.
 OBJECTIVE_REF = {"fuel": 1.0e4, "exergy": 500.0}
 
-#: Case-file schema of the ``[optimize]`` section.
-OPTIMIZE_SCHEMA = {
-    "objective": Field(str, "fuel", choices=OBJECTIVES, doc="what to minimize"),
-    "start": Field(str, "individual", choices=("individual", "center"),
-                   doc="start point: the individually optimized exchangers (hx.sizes; re-sized "
-                       "inside the bounds where they lie outside) or every s at the centre of "
-                       "its bounds with the longest L at 90 % of the pressure-drop limit"),
-    "optimizer": Field(str, "auto", choices=("auto", "SLSQP", "IPOPT", "SNOPT"),
-                       doc="auto: SNOPT or IPOPT when pyOptSparse has them, else SciPy SLSQP "
-                           "(with back-off); IPOPT/SNOPT need pyOptSparse"),
-    "maxiter": Field(int, 50, lo=1, hi=1000, doc="optimizer iterations"),
-    "tol": Field(float, 1e-6, lo=1e-12, hi=1e-2,
-                 doc="optimizer tolerance on the scaled objective (1e4 kg of fuel, 500 GJ)"),
-    "s_bounds_mm": Field(list, [], item=float,
-                         doc="[lower, upper] of every s, mm; [] = the objective's default"),
-    "L_bounds_m": Field(list, [], item=float,
-                        doc="[lower, upper] of every L, m; [] = the objective's default"),
-    "dP_min_Pa": Field(float, 1.0, lo=0.0, doc="lower bound of every pressure drop, Pa"),
-    "dP_max_Pa": Field(float, 3.0e4, lo=1.0, hi=1e6, doc="upper bound of every pressure drop, Pa"),
-    "max_failures": Field(int, 10, lo=0, hi=1000,
-                          doc="failed model evaluations the optimizer backs off from before it "
-                              "stops"),
-    "penalty": Field(float, 0.1, lo=1e-6, hi=1e6, lo_open=False,
-                     doc="relative objective penalty of a failed evaluation (back-off)"),
-}
 
 
 def optimize_settings(case, **overrides):

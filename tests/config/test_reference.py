@@ -59,13 +59,12 @@ def _table_fields(schema, prefix):
 def test_every_schema_field_has_its_row(page):
     sections = _sections(page)
     expected = _table_fields(MISSION_SCHEMA, "") | _table_fields(SIZING_SCHEMA, "hx_sizing")
+    for name, schema in EXTRA_SECTIONS.items():
+        expected |= _table_fields(schema, name)
     documented = {(title.strip("[]"), name) for title, text in sections.items()
                   for name in _documented(text)}
     assert expected - documented == set()
-    assert {t for t, _ in expected} == {t.strip("[]") for t in sections if t.startswith("[")
-                                        and t.strip("[]") not in EXTRA_SECTIONS}
-    for name in EXTRA_SECTIONS:  # validated outside config: named, with where
-        assert f"[{name}]" in sections
+    assert {t for t, _ in expected} == {t.strip("[]") for t in sections if t.startswith("[")}
 
 
 def test_every_parameter_has_its_row(page):
