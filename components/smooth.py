@@ -1,7 +1,7 @@
 """Smooth, complex-step-safe elementary functions: smooth max, clip, step, floor and cap.
 
-Every function is vectorized, returns its value together with its analytic derivative, and
-is complex-step safe (no ``abs``, ``max`` or branches on values; ``np.where`` only on the
+Every function is vectorized, returns its value together with its analytic derivative (but
+:func:`sigmoid`, the derivative of :func:`softplus`: its value only), and is complex-step safe (no ``abs``, ``max`` or branches on values; ``np.where`` only on the
 real part, with both branches analytic).
 """
 
@@ -10,6 +10,12 @@ import numpy as np
 
 def _real(x):
     return np.real(x) if np.iscomplexobj(x) else x
+
+
+def sigmoid(z):
+    """The logistic function ``1/(1 + exp(-z))`` as ``(1 + tanh(z/2))/2``: complex-step safe,
+    no overflow."""
+    return 0.5 * (1.0 + np.tanh(0.5 * z))
 
 
 def softplus(x, width):

@@ -39,6 +39,7 @@ import numpy as np
 
 from t2t_mdao.components.hx.osf_correlations import MB_J, blended_power_law
 from t2t_mdao.components.hx.thermo import resolve_fluid
+from t2t_mdao.components.smooth import sigmoid, softplus
 
 CORRELATIONS = ("manglik_bergles", "gnielinski")
 LOG_VARS = ("Re", "Pr", "alpha", "delta", "gamma", "Dh_L")
@@ -50,22 +51,6 @@ _RE_MID, _RE_MID_W = 2.2e4, 0.25
 _PR_MID, _PR_MID_W = 1.5, 0.1
 _CU_EXP = 6.0
 _SL_COEFFS = (1.0, -2.610, 4.970, -5.119, 2.702, -0.548)
-
-
-def sigmoid(z):
-    """Logistic function, complex-step safe and overflow free."""
-    return 0.5 * (1.0 + np.tanh(0.5 * z))
-
-
-def softplus(z, width):
-    """``width ln(1 + exp(z / width))`` and its derivative; smooth ``max(z, 0)``."""
-    u = z / width
-    big = np.real(u) > 30.0
-    ub = np.where(big, 0.0, u)
-    un = np.where(big, u, 0.0)
-    val = np.where(big, z + width * np.log1p(np.exp(-un)),
-                   width * np.log1p(np.exp(ub)))
-    return val, sigmoid(u)
 
 
 def side_properties(fluids, T, P=None, names=("cp", "mu", "k")):
