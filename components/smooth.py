@@ -1,8 +1,9 @@
 """Smooth, complex-step-safe elementary functions: smooth max, clip, step, floor and cap.
 
 Every function is vectorized, returns its value together with its analytic derivative (but
-:func:`sigmoid`, the derivative of :func:`softplus`: its value only), and is complex-step safe (no ``abs``, ``max`` or branches on values; ``np.where`` only on the
-real part, with both branches analytic).
+:func:`sigmoid`, the derivative of :func:`softplus`: its value only), and is complex-step
+safe (no ``abs``, ``max`` or branches on values; ``np.where`` only on the real part, with
+both branches analytic).
 """
 
 import numpy as np
