@@ -23,6 +23,7 @@ and verified), which gives closed forms free of cancellation:
 Everything is complex-step safe (branches chosen on real parts).
 """
 
+import weakref
 from math import comb
 
 import numpy as np
@@ -46,7 +47,8 @@ def fluid_label(fluid):
     return resolve_fluid(fluid).name
 
 
-_POLY_CACHE = {}
+#: c_p coefficients of each fluid object met so far (weakly held: a fluid's entry goes with it).
+_POLY_CACHE = weakref.WeakKeyDictionary()
 
 
 def cp_polynomial(fluid):
@@ -61,9 +63,8 @@ def cp_polynomial(fluid):
         If ``fluid.cp`` is not a polynomial of degree <= 4 in T.
     """
     fluid = resolve_fluid(fluid)
-    key = id(fluid)
-    if key in _POLY_CACHE and _POLY_CACHE[key][0] is fluid:
-        return _POLY_CACHE[key][1]
+    if fluid in _POLY_CACHE:
+        return _POLY_CACHE[fluid]
     lo, hi = fluid.T_min / T_REF, fluid.T_max / T_REF
     check = np.linspace(lo, hi, 17)
     ref = np.asarray(fluid.cp(check * T_REF)[0], dtype=float) * np.ones(check.size)
@@ -81,7 +82,7 @@ def cp_polynomial(fluid):
         raise ValueError(f"c_p of fluid '{fluid.name}' is not a polynomial of degree <= "
                          f"{_POLY_DEGREE_MAX} in T (fit error {err:.2e}); the exchanger "
                          f"models need one")
-    _POLY_CACHE[key] = (fluid, b)
+    _POLY_CACHE[fluid] = b
     return b
 
 
