@@ -12,6 +12,9 @@ and, with ``[thermal] hx_dynamics = "quasi_steady"``, every node's solution).
 Side index 0 is the cold stream, 1 the hot stream, in every ``(..., 2)`` array.
 """
 
+import numpy as np
+import openmdao.api as om
+
 from t2t_mdao.components.constants import DEFAULT_ETA_0, P_STD
 
 #: Static inputs (sizing outputs): name -> (shape, units, default, description).
@@ -79,3 +82,77 @@ class HXModel:
             ``{state name: value}`` (shapes of :meth:`state_info`, with a leading ``m``).
         """
         raise NotImplementedError
+
+
+# ------------------------------------------------------------------------------------------
+# Steady state: one mechanism for every model
+# ------------------------------------------------------------------------------------------
+class ZeroRates(om.ImplicitComponent):
+    """States as implicit outputs whose residuals are the model's state rates.
+
+    Closing ``state -> model -> rate -> residual`` in a Newton-solved group gives the steady
+    state of every time node at once (``rate = 0``).
+
+    Options
+    -------
+    num_nodes : int
+    states : dict, ``{state name: {"rate_source", "shape", "units"}}`` (a state listing)
+    lower, upper : float, bounds of every state (K), enforced by the line search
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", default=1, types=int, desc="number of time nodes")
+        self.options.declare("states", types=dict, desc="state listing of the model")
+        self.options.declare("lower", default=200.0, types=float, desc="state lower bound, K")
+        self.options.declare("upper", default=1000.0, types=float, desc="state upper bound, K")
+
+    def setup(self):
+        nn = self.options["num_nodes"]
+        for name, s in self.options["states"].items():
+            shape = (nn,) + tuple(s["shape"])
+            self.add_output(name, val=T_GUESS * np.ones(shape), units=s["units"], ref=100.0,
+                            lower=self.options["lower"], upper=self.options["upper"],
+                            desc=f"steady value of state {name}")
+            self.add_input(s["rate_source"], val=np.zeros(shape), units=f"{s['units']}/s",
+                           desc=f"rate of state {name} (driven to zero)")
+            ar = np.arange(int(np.prod(shape)))
+            self.declare_partials(name, s["rate_source"], rows=ar, cols=ar, val=1.0)
+
+    def apply_nonlinear(self, inputs, outputs, residuals):
+        for name, s in self.options["states"].items():
+            residuals[name] = inputs[s["rate_source"]]
+
+
+class SteadyExchanger(om.Group):
+    """An exchanger model held at its steady state at every node.
+
+    The model's states become implicit outputs (:class:`ZeroRates`: residual = rate), converged
+    by the Newton solve of whatever group contains it: a mission phase's
+    (``[thermal] hx_dynamics = "quasi_steady"``) or the exchanger's own steady-state solve
+    (:class:`~t2t_mdao.components.hx.transient.TransientOSFHXSteady`). The model's outputs are
+    unchanged, its storage terms vanish.
+
+    Options
+    -------
+    model : HXModel
+        The exchanger model instance (not set up).
+    states : dict
+        Its state listing (:meth:`HXModel.state_info`).
+    num_nodes : int
+    lower, upper : float
+        Bounds of every state, K (the line search keeps iterates inside).
+    """
+
+    def initialize(self):
+        self.options.declare("model", desc="the exchanger model instance", recordable=False)
+        self.options.declare("states", types=dict, desc="the model's state listing")
+        self.options.declare("num_nodes", types=int, desc="number of time nodes")
+        self.options.declare("lower", default=200.0, types=float, desc="state lower bound, K")
+        self.options.declare("upper", default=1000.0, types=float, desc="state upper bound, K")
+
+    def setup(self):
+        o = self.options
+        self.add_subsystem("model", o["model"], promotes=["*"])
+        self.add_subsystem("steady", ZeroRates(num_nodes=o["num_nodes"], states=o["states"],
+                                               lower=o["lower"], upper=o["upper"]),
+                           promotes=["*"])

@@ -76,7 +76,13 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import CORRELATIONS, film_coefficient, side_properties
-from t2t_mdao.components.hx.interface import NODE_INPUTS, STATIC_INPUTS, T_GUESS, HXModel
+from t2t_mdao.components.hx.interface import (
+    NODE_INPUTS,
+    STATIC_INPUTS,
+    T_GUESS,
+    HXModel,
+    SteadyExchanger,
+)
 from t2t_mdao.components.hx.osf_correlations import MB_F, blended_power_law
 from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
 from t2t_mdao.components.hx.thermo import (
@@ -1106,47 +1112,12 @@ class TransientOSFHX(HXModel, om.Group):
 # ------------------------------------------------------------------------------------------
 # Steady state (consistent initial states)
 # ------------------------------------------------------------------------------------------
-class ZeroRates(om.ImplicitComponent):
-    """States as implicit outputs whose residuals are the model's state rates.
-
-    Closing ``state -> model -> rate -> residual`` in a Newton-solved group gives the steady
-    state of every time node at once (``rate = 0``).
-
-    Options
-    -------
-    num_nodes : int
-    states : dict, ``{state name: {"rate_source", "shape", "units"}}`` (a state listing)
-    lower, upper : float, bounds of every state (K), enforced by the line search
-    """
-
-    def initialize(self):
-        self.options.declare("num_nodes", default=1, types=int, desc="number of time nodes")
-        self.options.declare("states", types=dict, desc="state listing of the model")
-        self.options.declare("lower", default=200.0, types=float, desc="state lower bound, K")
-        self.options.declare("upper", default=1000.0, types=float, desc="state upper bound, K")
-
-    def setup(self):
-        nn = self.options["num_nodes"]
-        for name, s in self.options["states"].items():
-            shape = (nn,) + tuple(s["shape"])
-            self.add_output(name, val=T_GUESS * np.ones(shape), units=s["units"], ref=100.0,
-                            lower=self.options["lower"], upper=self.options["upper"],
-                            desc=f"steady value of state {name}")
-            self.add_input(s["rate_source"], val=np.zeros(shape), units=f"{s['units']}/s",
-                           desc=f"rate of state {name} (driven to zero)")
-            ar = np.arange(int(np.prod(shape)))
-            self.declare_partials(name, s["rate_source"], rows=ar, cols=ar, val=1.0)
-
-    def apply_nonlinear(self, inputs, outputs, residuals):
-        for name, s in self.options["states"].items():
-            residuals[name] = inputs[s["rate_source"]]
-
-
 class TransientOSFHXSteady(om.Group):
     """Steady state of :class:`TransientOSFHX` at ``num_nodes`` operating points.
 
-    The model with its states closed by :class:`ZeroRates`, solved by Newton with a sparse
-    direct solver and bounds on the states. Same promoted inputs and outputs as the model;
+    The model held at its steady state (:class:`~t2t_mdao.components.hx.interface.
+    SteadyExchanger`, bounds on the states at the fluids' property range), solved by Newton
+    with a sparse direct solver. Same promoted inputs and outputs as the model;
     the states become outputs. Options as :class:`TransientOSFHX`.
     """
 
@@ -1161,10 +1132,9 @@ class TransientOSFHXSteady(om.Group):
         hx = TransientOSFHX(num_nodes=nn, **o)
         fl = [resolve_fluid(f) for f in o.get("fluids", ("air", "pao"))]
         states = transient_hx_states(o.get("n_axial", DEFAULT_N_AXIAL), fl, o.get("dynamic"))
-        self.add_subsystem("hx", hx, promotes=["*"])
-        self.add_subsystem("zero", ZeroRates(num_nodes=nn, states=states,
-                                             lower=float(max(f.T_min for f in fl)),
-                                             upper=float(min(f.T_max for f in fl))),
+        self.add_subsystem("steady", SteadyExchanger(model=hx, states=states, num_nodes=nn,
+                                                     lower=float(max(f.T_min for f in fl)),
+                                                     upper=float(min(f.T_max for f in fl))),
                            promotes=["*"])
         # Newton converges quadratically in 3-6 iterations; stiff cells (exp(G/C) up to 1e7)
         # leave a round-off floor of 1e-8 to 1e-6 on the residual norm, so no absolute
@@ -1177,12 +1147,13 @@ class TransientOSFHXSteady(om.Group):
         self.linear_solver = om.DirectSolver(assemble_jac=True)
 
 
+#: Set-up steady-state problems by their options (the fluid objects themselves in the key,
+#: held by it: a key cannot match another fluid), at most 33.
 _STEADY_CACHE = {}
 
 
 def _steady_problem(m, n_axial, fluids, correlation, dynamic, material):
-    key = (m, n_axial, tuple(id(resolve_fluid(f)) for f in fluids), correlation, dynamic,
-           material)
+    key = (m, n_axial, tuple(resolve_fluid(f) for f in fluids), correlation, dynamic, material)
     prob = _STEADY_CACHE.get(key)
     if prob is None:
         opts = dict(n_axial=n_axial, fluids=tuple(fluids), correlation=correlation,

@@ -31,6 +31,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.electrical.power_balance import DUTY_LOADS
 from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction
+from t2t_mdao.components.hx.interface import SteadyExchanger
 from t2t_mdao.components.hx.lumped import LumpedHX
 from t2t_mdao.components.hx.transient import TransientOSFHX
 from t2t_mdao.components.thermal.aptms import (
@@ -67,32 +68,6 @@ HX_MODELS = ("transient_osf", "original_lumped")
 PUMPING = {"1": ("overboard", "pump"), "2": ("overboard", "none"), "3": ("overboard", "none"),
            "4": ("pump", "pump"), "5": ("overboard", "pump"), "6": ("pump", "pump")}
 
-
-
-class QuasiSteadyExchanger(om.Group):
-    """An exchanger model whose states are held at their steady state at every node.
-
-    The model's states become implicit outputs (``ZeroRates``: residual = rate), converged
-    with the rest of the phase by its Newton solve; the model's outputs are unchanged, its
-    storage terms vanish. Options: ``model`` (an exchanger instance), ``states`` (its state
-    listing), ``num_nodes``.
-    """
-
-    def initialize(self):
-        self.options.declare("model", desc="the exchanger model instance", recordable=False)
-        self.options.declare("states", types=dict, desc="the model's state listing")
-        self.options.declare("num_nodes", types=int, desc="number of time nodes")
-
-    def setup(self):
-        from t2t_mdao.components.hx.transient import ZeroRates
-
-        self.add_subsystem("model", self.options["model"], promotes=["*"])
-        # loose bounds (ZeroRates' defaults) only keep iterates physical: bounds at the property
-        # fits' range make the line search truncate Newton steps that cross it on the way to
-        # the solution (the fits extrapolate smoothly; check_temperatures checks the result)
-        self.add_subsystem("steady", ZeroRates(num_nodes=self.options["num_nodes"],
-                                               states=self.options["states"]),
-                           promotes=["*"])
 
 
 class ThermalSystem:
@@ -164,7 +139,10 @@ class ThermalSystem:
         model = self._model(hx_id, nn)
         if not self.quasi_steady:
             return model
-        return QuasiSteadyExchanger(model=model, states=model.state_info(), num_nodes=nn)
+        # loose bounds (SteadyExchanger's defaults) only keep iterates physical: bounds at the
+        # property fits' range make the line search truncate Newton steps that cross it on the
+        # way to the solution (the fits extrapolate smoothly; check_temperatures checks it)
+        return SteadyExchanger(model=model, states=model.state_info(), num_nodes=nn)
 
     def _probe(self, hx_id):
         """An exchanger model instance (not set up) to query its states and static inputs."""

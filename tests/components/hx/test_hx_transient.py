@@ -14,7 +14,7 @@ from t2t_mdao.components.hx.film_correlations import (
     laminar_nusselt_rectangular,
     manglik_bergles_nusselt,
 )
-from t2t_mdao.components.hx.interface import STATIC_INPUTS
+from t2t_mdao.components.hx.interface import STATIC_INPUTS, ZeroRates
 from t2t_mdao.components.hx.thermo import (
     cp_polynomial,
     cp_polynomials,
@@ -25,7 +25,6 @@ from t2t_mdao.components.hx.thermo import (
 )
 from t2t_mdao.components.hx.transient import (
     TransientOSFHX,
-    ZeroRates,
     default_dynamic,
     transient_hx_states,
     transient_hx_steady_state,
