@@ -17,5 +17,6 @@ One package per subsystem of the aircraft, and the pieces they share:
 ``mission_aggregates``    smooth maxima and integrals over the mission's phases
 ``smooth``                smooth, complex-step-safe max, clip and step functions
 ``constants``             physical constants and model-wide defaults
+``parameters``            declared model parameters (``param``): units, range, description
 ========================  ================================================================
 """

@@ -4,10 +4,11 @@ Every table of a case file is documented where it is validated: the :class:`Fiel
 of :data:`~t2t_mdao.config.mission_case.MISSION_SCHEMA` (with its ``[thermal]`` section,
 :data:`~t2t_mdao.config.mission_case.THERMAL_SCHEMA`) and of
 :data:`~t2t_mdao.config.sizing_case.SIZING_SCHEMA`, the thermal parameter dataclasses
-(:class:`~t2t_mdao.components.thermal.parameters.ThermalParameters`, whose fields are
-documented by ``#:`` comments) and the engine's
-(:class:`~t2t_mdao.components.propulsion.turbofan.TurbofanParameters`, whose fields carry
-units, ranges and descriptions as metadata). :func:`case_reference` turns them into one
+(:class:`~t2t_mdao.components.thermal.parameters.ThermalParameters`) and the engine's
+(:class:`~t2t_mdao.components.propulsion.turbofan.TurbofanParameters`), whose fields carry
+their units, ranges and descriptions as metadata
+(:func:`~t2t_mdao.components.parameters.param`, read with
+:func:`~t2t_mdao.components.parameters.describe`). :func:`case_reference` turns them into one
 Markdown page, so that the page cannot drift from the code (``tests/config/test_reference.py``
 compares it with the committed file)::
 
@@ -16,17 +17,17 @@ compares it with the committed file)::
 
 Units: a :class:`Field` has none of its own; the project's names carry them as a suffix
 (``S_ref_m2``, ``bleed_T_max_K``, ``gas_pressure_Pa``, ...), which is what the units column
-shows for the case-file fields.
+shows for the case-file fields. The parameter dataclasses declare theirs (OpenMDAO unit
+strings; ``-``: dimensionless).
 """
 
 import argparse
-import ast
 import dataclasses
 import inspect
 import math
-import textwrap
 from pathlib import Path
 
+from t2t_mdao.components.parameters import describe, range_text
 from t2t_mdao.components.propulsion.turbofan import TurbofanParameters
 from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.config.casefile import REQUIRED, Field
@@ -98,20 +99,10 @@ def _type_name(kind):
             list: "list"}.get(kind, getattr(kind, "__name__", str(kind)))
 
 
-def _bound(value):
-    """A range bound: short (``1e+06``) where that is exact, else in full."""
-    text = f"{value:g}"
-    return text if float(text) == value else repr(value)
-
-
 def _range(lo, hi, name, lo_open=False, hi_open=False):
-    if lo is None and hi is None:
-        return NONE
-    text = f"{_bound(lo)} {'<' if lo_open else '<='} " if lo is not None else ""
-    text += name
-    if hi is not None:
-        text += f" {'<' if hi_open else '<='} {_bound(hi)}"
-    return text
+    """An allowed range as the messages write it (``0 < eta <= 1``), ``-`` if unbounded."""
+    meta = {"lo": lo, "hi": hi, "lo_open": lo_open, "hi_open": hi_open}
+    return range_text(meta, name) or NONE
 
 
 def _units(name):
@@ -176,27 +167,6 @@ def schema_sections(schema, prefix):
 # ------------------------------------------------------------------------------------------
 # parameter dataclasses
 # ------------------------------------------------------------------------------------------
-def comment_docs(cls):
-    """``{field: text}`` of the ``#:`` comment lines right above each field of a dataclass.
-
-    A ``#:`` comment documents the one field below it (the Sphinx convention): a field that
-    follows another without a comment of its own has none.
-    """
-    lines, _ = inspect.getsourcelines(cls)
-    tree = ast.parse(textwrap.dedent("".join(lines)))
-    docs = {}
-    for node in tree.body[0].body:
-        if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
-            k = node.lineno - 2  # the line above, 0-based
-            text = []
-            while k >= 0 and lines[k].strip().startswith("#:"):
-                text.insert(0, lines[k].strip()[2:].strip())
-                k -= 1
-            if text:
-                docs[node.target.id] = " ".join(text)
-    return docs
-
-
 def _class_doc(cls):
     """A class docstring as one paragraph per paragraph (reST double backticks made single)."""
     doc = inspect.getdoc(cls) or ""
@@ -204,35 +174,43 @@ def _class_doc(cls):
     return "\n\n".join(p.replace("``", "`") for p in paragraphs)
 
 
-def parameter_sections(obj, prefix, seen=None):
+def parameter_row(name, kind, d):
+    """The table row of one parameter: ``d`` is its :func:`describe` entry."""
+    return _row(name, _type_name(kind), _value(d["default"]),
+                _range(d["lo"], d["hi"], name, d["lo_open"], d["hi_open"]),
+                _cell(d["units"] or NONE), d["doc"])
+
+
+def parameter_sections(obj, prefix, seen=None, doc=""):
     """Markdown sections of a parameter dataclass instance and of the dataclasses inside it.
 
     Defaults are the instance's values (a controller's gains differ from one controller to
-    the next); descriptions are the fields' ``#:`` comments.
+    the next); units, ranges and descriptions are the fields' metadata (:func:`describe`);
+    ``doc`` is the description of the field that holds ``obj`` (its section's first line).
     """
     seen = {} if seen is None else seen
     cls = type(obj)
-    docs = comment_docs(cls)
+    kinds = {f.name: f.type for f in dataclasses.fields(obj)}
     rows, nested = [], []
-    for f in dataclasses.fields(obj):
-        value = getattr(obj, f.name)
-        if dataclasses.is_dataclass(value):
-            nested.append((f.name, value))
+    for name, d in describe(obj).items():
+        if dataclasses.is_dataclass(d["default"]):
+            nested.append((name, d["default"], d["doc"]))
             continue
-        rows.append(_row(f.name, _type_name(f.type), _value(value), NONE, NONE,
-                         docs.get(f.name, "")))
+        rows.append(parameter_row(name, kinds[name], d))
     if cls.__name__ in seen:
         intro = f"A `{cls.__name__}`: see `{seen[cls.__name__]}`."
     else:
         seen[cls.__name__] = prefix
         intro = f"`{cls.__name__}` (`{THERMAL_MODULE}`): {_class_doc(cls)}"
+    if doc and not _class_doc(cls).lower().startswith(doc.lower()):
+        intro = f"{doc[0].upper()}{doc[1:]}.\n\n{intro}"  # which controller this one is
     parts = []
     if rows:
         parts.append(f"### `{prefix}`\n\n{intro}\n\n{HEADER}\n" + "\n".join(rows) + "\n")
     else:
         parts.append(f"### `{prefix}`\n\n{intro}\n")
-    for name, value in nested:
-        parts.extend(parameter_sections(value, f"{prefix}.{name}", seen))
+    for name, value, field_doc in nested:
+        parts.extend(parameter_sections(value, f"{prefix}.{name}", seen, field_doc))
     return parts
 
 
@@ -250,9 +228,8 @@ def parameter_fields(obj, prefix):
 
 def engine_section():
     """The ``engine.parameters`` table from :meth:`TurbofanParameters.describe`."""
-    types = {f.name: f.type for f in dataclasses.fields(TurbofanParameters)}
-    rows = [_row(name, _type_name(types[name]), _value(d["default"]),
-                 _range(d["lo"], d["hi"], name), d["units"] or NONE, d["doc"])
+    kinds = {f.name: f.type for f in dataclasses.fields(TurbofanParameters)}
+    rows = [parameter_row(name, kinds[name], d)
             for name, d in TurbofanParameters.describe().items()]
     intro = (f"`TurbofanParameters` (`{ENGINE_MODULE}`): "
              f"{_class_doc(TurbofanParameters)}")
@@ -270,8 +247,10 @@ Generated by `python -m t2t_mdao.config.reference --write` from the schemas of
 (`tests/config/test_reference.py` fails when it is out of date). Every field is optional
 unless its default says **required**; a value outside its type or allowed range stops the
 run with a one-line message naming the field. `allowed` ranges are inclusive unless written
-with `<`; units come from the field name's suffix (`_kg`, `_K`, `_Pa`, `_W`, `_s`, `_m`,
-`_mm`, `_m2`) where the description does not give them.
+with `<`. Units of the case-file fields come from the field name's suffix (`_kg`, `_K`, `_Pa`,
+`_W`, `_s`, `_m`, `_mm`, `_m2`) where the description does not give them; the parameter
+dataclasses (thermal and engine parameters) declare theirs, as OpenMDAO writes them (`-`:
+dimensionless, or for a controller's gains and limits the units of its output and measurement).
 """
 
 MISSION_INTRO = """\
@@ -299,10 +278,12 @@ THERMAL_INTRO = """\
 `thermal.parameters` of a thermal mission case: nested tables overriding the generic
 parameters of the APTMS and FTMS (`components/thermal/parameters.py`), for example
 `parameters = { aptms = { aca = { T_set_after = 300.0 } } }` in `[thermal]`, or a table
-`[thermal.parameters.aptms.aca]`. An unknown name or a value of the wrong kind stops the run.
-The descriptions are the fields' `#:` comments in that file (units in the text); a field
-without a comment of its own shows none. Ranges are not declared: each class's `validate`
-checks its own (positive flows and capacities, efficiencies in (0, 1], ...).
+`[thermal.parameters.aptms.aca]`. An unknown name, a value of the wrong kind or a value
+outside its range stops the run; each class's `validate` checks what involves more than one
+field (a controller's `hi` > `lo`, only the IPP's controller has a feed-forward `Kff`). Units,
+ranges and descriptions are the fields' declarations in that file
+(`t2t_mdao.components.parameters.param`); a controller's gains, bias and limits are in the
+units of its own output and measurement (given in its section's first line).
 """
 
 ENGINE_INTRO = """\

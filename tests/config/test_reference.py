@@ -9,12 +9,11 @@ from pathlib import Path
 import pytest
 
 from t2t_mdao.components.propulsion.turbofan import TurbofanParameters
-from t2t_mdao.components.thermal.parameters import AirCycleParams, ThermalParameters
+from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.config.mission_case import EXTRA_SECTIONS, MISSION_SCHEMA
 from t2t_mdao.config.reference import (
     REFERENCE_PATH,
     case_reference,
-    comment_docs,
     parameter_fields,
     schema_fields,
 )
@@ -92,11 +91,36 @@ def test_rows_carry_the_schema_values(page):
     assert "| `Kp` | float | `0.5` |" in sections["thermal.parameters.ftms.vcs.controller"]
 
 
-def test_comment_docs_are_the_field_comments():
-    docs = comment_docs(AirCycleParams)
-    assert docs["N_design"] == "Design (and set-point) shaft speed of the map, rpm."
-    assert docs["eta_compressor"] == "Isentropic efficiencies (small radial machines)."
-    assert "eta_turbine" not in docs  # no comment of its own
+def _parameter_rows(page):
+    """``{dotted name: [type, default, allowed, units, description]}`` of the parameter tables."""
+    rows = {}
+    for title, text in _sections(page).items():
+        if title.startswith("["):
+            continue
+        for line in text.splitlines():
+            if line.startswith("| `"):
+                cells = [c.strip() for c in line.strip("|").split(" | ")]
+                rows[f"{title}.{cells[0].strip('`')}"] = cells[1:]
+    return rows
+
+
+def test_parameter_rows_come_from_the_declarations(page):
+    # every parameter row has units (or "-") and a description from its field's metadata
+    rows = _parameter_rows(page)
+    assert rows and all(len(r) == 5 for r in rows.values())
+    for name, (_, _, allowed, units, doc) in rows.items():
+        assert units and doc and doc != "-", name
+        assert allowed == "-" or name.rsplit(".", 1)[1] in allowed, name
+    air = "thermal.parameters.aptms.air_cycle"
+    assert rows[f"{air}.N_design"][2:] == ["0 < N_design", "rpm", "design (and set-point) "
+                                           "shaft speed of the map"]
+    assert rows[f"{air}.eta_turbine"][2:4] == ["0 < eta_turbine <= 1", "-"]
+    assert rows["thermal.parameters.aptms.ipp.cp_gas"][3] == "J/(kg\\*K)"
+    assert rows["thermal.parameters.ftms.fuel.UA_tank"][2] == "0 <= UA_tank"
+    assert rows["engine.parameters.LHV"][3] == "J/kg"
+    # a controller's section says which one it is (its field's description)
+    ipp = _sections(page)["thermal.parameters.aptms.ipp.controller"]
+    assert ipp.startswith("\nPI on the IPP fuel flow (output kg/s)")
 
 
 def test_module_prints_the_page(page):
