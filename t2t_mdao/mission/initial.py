@@ -33,7 +33,8 @@ import numpy as np
 import openmdao.api as om
 from scipy.integrate import solve_ivp
 
-from t2t_mdao.mission.ode import FUEL_STATES, T2TMissionODE
+from t2t_mdao.mission.builders import FUEL_STATES
+from t2t_mdao.mission.ode import T2TMissionODE
 
 #: States held fixed during the settle: they do not have an equilibrium.
 FROZEN_IN_SETTLE = ("m_fuel", "fuel_used_engine", "fuel_used_ipp", "T_tank")

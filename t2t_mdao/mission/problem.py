@@ -11,7 +11,8 @@ import openmdao.api as om
 from t2t_mdao.config.casefile import resolve_path
 from t2t_mdao.config.mission_case import MissionCase, load_mission_case
 from t2t_mdao.config.sizing_case import load_sizing_case
-from t2t_mdao.mission.ode import FUEL_STATES, build_trajectory, phase_grids, turbofan_builder
+from t2t_mdao.mission.builders import FUEL_STATES, mission_builders, turbofan_builder
+from t2t_mdao.mission.ode import build_trajectory, phase_grids
 from t2t_mdao.mission.premission import HXDesignBank, read_hx_sizes
 from t2t_mdao.mission.solvers import SolveLog
 from t2t_mdao.mission.thermal import HX_IDS, ThermalSystem
@@ -71,6 +72,14 @@ class MissionProblem(om.Problem):
         self.optimization = None
 
 
+def static_parameters(prob):
+    """The static parameters every subsystem of ``prob`` declares (``{ODE input: {"units",
+    "shape", "val", "source"}}``, :meth:`~t2t_mdao.mission.builders.SubsystemBuilder.
+    parameters`)."""
+    return {name: info for b in mission_builders(prob.case, prob.engine_builder, prob.thermal)
+            for name, info in b.parameters().items()}
+
+
 def build_mission_problem(case, engine_builder=None, name=None):
     """An unconfigured :class:`MissionProblem` flying ``case`` (a path, dict or
     :class:`MissionCase`).
@@ -88,9 +97,9 @@ def build_mission_problem(case, engine_builder=None, name=None):
                                                          settings=settings))
     traj = build_trajectory(case, prob.engine_builder, thermal=thermal, log=prob.solve_log)
     prob.model.add_subsystem("traj", traj)
-    prob.model.connect("pre_mission.m_hx_total", "traj.parameters:m_hx")
-    for pname, (_, src, _, _) in (thermal.static_parameters() if thermal else {}).items():
-        prob.model.connect(src, f"traj.parameters:{pname}")
+    for pname, info in static_parameters(prob).items():
+        if info["source"] is not None:  # fed by the pre-mission sizing
+            prob.model.connect(info["source"], f"traj.parameters:{pname}")
     if thermal is not None:
         _add_mission_limits(prob, case)
     _add_exergy_totals(prob, case, thermal)
@@ -182,10 +191,9 @@ def _thermal_start(prob, case, thermal):
     prob.final_setup()
     prob.model.pre_mission.run_solve_nonlinear()
     v = case.data["vehicle"]
-    static = {"m_empty_payload": v["m_empty_payload_kg"], "S_ref": v["S_ref_m2"],
-              "m_hx": prob.get_val("pre_mission.m_hx_total", units="kg")}
-    for pname, (target, src, _, units) in thermal.static_parameters().items():
-        static[target] = prob.get_val(src, units=units)
+    static = {name: info["val"] if info["source"] is None
+              else prob.get_val(info["source"], units=info["units"])
+              for name, info in static_parameters(prob).items()}
     T_tank0 = thermal.config["T_tank_initial_K"] or isa_temperature(case.segments[0].alt_m[0])
     x0 = {"m_fuel": v["m_fuel_initial_kg"], "fuel_used_engine": 0.0, "fuel_used_ipp": 0.0,
           "T_tank": T_tank0}

@@ -31,7 +31,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.electrical.power_balance import DUTY_LOADS
 from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction
-from t2t_mdao.components.hx.interface import SteadyExchanger
+from t2t_mdao.components.hx.interface import STATIC_INPUTS, SteadyExchanger
 from t2t_mdao.components.hx.lumped import LumpedHX
 from t2t_mdao.components.hx.transient import TransientOSFHX
 from t2t_mdao.components.thermal.aptms import (
@@ -50,6 +50,7 @@ from t2t_mdao.components.thermal.ftms import (
 from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
 from t2t_mdao.errors import UserInputError
+from t2t_mdao.mission.builders import SubsystemBuilder
 
 HX_IDS = ("1", "2", "3", "4", "5", "6")
 APTMS_HX = ("1", "2", "3")
@@ -70,7 +71,7 @@ PUMPING = {"1": ("overboard", "pump"), "2": ("overboard", "none"), "3": ("overbo
 
 
 
-class ThermalSystem:
+class ThermalSystem(SubsystemBuilder):
     """Builder of the thermal subsystems of a mission case.
 
     Parameters
@@ -165,23 +166,19 @@ class ThermalSystem:
                                              tau_s=1.0)
         return out
 
-    def static_parameters(self):
-        """Static exchanger inputs fed from the pre-mission sizing.
-
-        Returns ``{parameter name: (ODE input, source in the problem, shape, units)}``.
-        """
+    def parameters(self):
+        """Static exchanger inputs fed from the pre-mission sizing (see
+        :meth:`SubsystemBuilder.parameters`)."""
+        table = {k: (v[0], v[1]) for k, v in STATIC_INPUTS.items()}
+        table["m_hx"] = ((1,), "kg")
         out = {}
-        from t2t_mdao.components.hx.interface import STATIC_INPUTS
-
-        units = {k: v[1] for k, v in STATIC_INPUTS.items()}
-        units["m_hx"] = "kg"
-        shapes = {k: v[0] for k, v in STATIC_INPUTS.items()}
-        shapes["m_hx"] = (1,)
         for i in HX_IDS:
             for name in self._probe(i).static_inputs():
                 src = (f"pre_mission.design.hx{i}_L" if name == "L"
                        else f"pre_mission.hx{i}.{name}")
-                out[f"hx{i}_{name}"] = (f"hx{i}_{name}", src, shapes[name], units[name])
+                shape, units = table[name]
+                out[f"hx{i}_{name}"] = {"units": units, "shape": shape, "val": None,
+                                        "source": src}
         return out
 
     def timeseries(self):
@@ -217,7 +214,7 @@ class ThermalSystem:
                 **ftms_path_constraints(self.params.ftms)}
 
     # ---- the ODE -------------------------------------------------------------------------
-    def add_to_ode(self, ode, nn):
+    def add_to_ode(self, ode, nn, segment=None):
         """Add APTMS, FTMS and the exchangers, each with its fan and pumping power, to a
         mission ODE group.
 

@@ -1,4 +1,5 @@
-"""The ODE's coupling table is the whole truth about how its subsystems are coupled.
+"""The ODE's coupling table is the whole truth about how its subsystems are coupled, and
+what each subsystem's builder declares is in the ODE.
 
 For each kind of ODE (no thermal subsystems, thermal with ram cooling air, thermal with fan
 bleed) a one-node ODE is set up and every connection between two of its subsystems is read
@@ -14,13 +15,13 @@ import pytest
 
 from t2t_mdao.config.data import cases_dir
 from t2t_mdao.config.mission_case import load_mission_case, read_case_file
+from t2t_mdao.mission.builders import mission_builders, turbofan_builder
 from t2t_mdao.mission.ode import (
     AIRCRAFT_COUPLINGS,
     COOLING_AIR_COUPLINGS,
     THERMAL_COUPLINGS,
     T2TMissionODE,
     ode_couplings,
-    turbofan_builder,
 )
 from t2t_mdao.mission.problem import hx_inputs
 from t2t_mdao.mission.thermal import ThermalSystem
@@ -94,3 +95,27 @@ def test_every_coupling_says_what_flows():
     entries = AIRCRAFT_COUPLINGS + THERMAL_COUPLINGS + sum(COOLING_AIR_COUPLINGS.values(), ())
     for src, tgt, what in entries:
         assert re.match(r"[\w ,'-]+ -> [\w ,'-]+: \w", what), (src, tgt, what)
+
+
+@pytest.mark.parametrize("case_name, cooling_air", [("mission", None), ("baseline", "ram")])
+def test_every_builder_declares_what_the_ode_has(case_name, cooling_air):
+    # the states, static parameters and recorded outputs each subsystem's builder declares
+    # are variables of the set-up ODE, and no two builders declare the same name
+    prob, thermal = _ode_problem(case_name, cooling_air)
+    case = prob.model.ode.options["case"]
+    model = prob.model
+    outputs = {m["prom_name"] for m in model.list_outputs(
+        prom_name=True, out_stream=None, return_format="dict").values()}
+    inputs = {m["prom_name"] for m in model.list_inputs(
+        prom_name=True, out_stream=None, return_format="dict").values()}
+    declared = []
+    for builder in mission_builders(case, turbofan_builder, thermal):
+        for name, info in builder.states().items():
+            assert info["rate_source"] in outputs, (builder.name, name)
+            assert set(info["targets"]) <= inputs, (builder.name, name)
+        assert set(builder.parameters()) <= inputs, builder.name
+        missing = [n for n in builder.timeseries() if n not in outputs]
+        assert not missing, (builder.name, missing)
+        declared += list(builder.states()) + list(builder.parameters()) + list(
+            builder.timeseries())
+    assert len(declared) == len(set(declared))

@@ -5,9 +5,9 @@ import openmdao.api as om
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from t2t_mdao.components.electrical.power_balance import ElectricalPowerBalance
+from t2t_mdao.components.exergy.dead_state import DeadState
 from t2t_mdao.components.vehicle.fuel_consumption import FuelConsumption
 from t2t_mdao.components.vehicle.segment_profile import SegmentProfile
-from t2t_mdao.mission.ode import DeadState
 
 from helpers import component_problem
 
