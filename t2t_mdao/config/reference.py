@@ -290,7 +290,7 @@ ENGINE_INTRO = """\
 ## Engine parameters
 
 `engine.parameters` of a mission case (a table overriding the cycle parameters of one
-turbofan), and the `[engine]` table of an engine file such as `cases/engine.toml`
+turbofan), also the `[engine.parameters]` table of an engine file such as `cases/engine.toml`
 (`t2t_mdao.components.propulsion.turbofan.load_engine_parameters`). An unknown name or a
 value outside its range stops the run.
 """

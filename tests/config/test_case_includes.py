@@ -87,3 +87,25 @@ def test_the_path_fields_are_those_the_schema_marks():
                 yield prefix + key
 
     assert sorted(marked(MISSION_SCHEMA)) == sorted(PATH_FIELDS)
+
+
+def test_the_engine_file_is_a_mission_case_fragment(tmp_path):
+    # cases/engine.toml's [engine] table means what a mission case's does: a case includes it
+    from t2t_mdao.components.propulsion.turbofan import (
+        DEFAULT_PARAMETERS,
+        ENGINE_CASE,
+        TurbofanParameters,
+        load_engine_parameters,
+    )
+
+    case = load_mission_case({"include": ENGINE_CASE.name, "case": {"name": "engine_only"}})
+    engine = case.data["engine"]
+    assert engine["n_engines"] == 4
+    assert TurbofanParameters.from_mapping(engine["parameters"]) == DEFAULT_PARAMETERS
+    assert load_engine_parameters(ENGINE_CASE) == DEFAULT_PARAMETERS
+    # the cycle parameters belong in [engine.parameters]: a flat [engine] table is an error
+    flat = tmp_path / "flat.toml"
+    flat.write_text("[engine]\nBPR = 2.5\n")
+    with pytest.raises(ValueError, match=r"engine.BPR is not allowed; allowed: n_engines, "
+                                         r"parameters \(the cycle parameters go in"):
+        load_engine_parameters(flat)

@@ -110,13 +110,24 @@ DEFAULT_PARAMETERS = TurbofanParameters()
 ENGINE_CASE = Path(__file__).resolve().parents[3] / "cases" / "engine.toml"
 
 
+#: Keys of a case file's ``[engine]`` table (as in a mission case).
+ENGINE_TABLE_KEYS = ("n_engines", "parameters")
+
+
 def load_engine_parameters(source=None):
-    """Engine parameters from a TOML file (its ``[engine]`` table), a mapping, or defaults."""
+    """Engine parameters from a TOML file (its ``[engine.parameters]`` table, as in a mission
+    case), a mapping of overrides, or the defaults."""
     if source is None:
         return DEFAULT_PARAMETERS
     if isinstance(source, TurbofanParameters):
         return source
     if isinstance(source, (str, Path)):
         with open(source, "rb") as fh:
-            source = tomllib.load(fh).get("engine", {})
+            table = tomllib.load(fh).get("engine", {})
+        for key in table:
+            if key not in ENGINE_TABLE_KEYS:
+                raise ValueError(f"{source}: engine.{key} is not allowed; allowed: "
+                                 f"{', '.join(ENGINE_TABLE_KEYS)} (the cycle parameters go in "
+                                 f"[engine.parameters])")
+        source = table.get("parameters", {})
     return TurbofanParameters.from_mapping(source)

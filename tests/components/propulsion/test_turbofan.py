@@ -91,7 +91,7 @@ def test_parameters_case_file_and_validation(tmp_path):
     assert tf.load_engine_parameters(case) == tf.DEFAULT_PARAMETERS
     assert set(tf.TurbofanParameters.describe()) == {f.name for f in dataclasses.fields(P)}
     f = tmp_path / "e.toml"
-    f.write_text("[engine]\nBPR = 2.5\nT4_max = 1700\n")
+    f.write_text("[engine.parameters]\nBPR = 2.5\nT4_max = 1700\n")
     p = tf.load_engine_parameters(f)
     assert (p.BPR, p.T4_max, p.OPR) == (2.5, 1700.0, 30.0)
     with pytest.raises(ValueError, match=r"engine.bpr is not an engine parameter"):
