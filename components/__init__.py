@@ -18,5 +18,6 @@ One package per subsystem of the aircraft, and the pieces they share:
 ``smooth``                smooth, complex-step-safe max, clip and step functions
 ``constants``             physical constants and model-wide defaults
 ``parameters``            declared model parameters (``param``): units, range, description
+``variables``             the registry of the variables the subsystems share (units, description)
 ========================  ================================================================
 """

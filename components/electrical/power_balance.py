@@ -12,6 +12,7 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.smooth import softplus
+from t2t_mdao.components.variables import SHARED_VARIABLES, add_shared_input, add_shared_output
 
 #: The duty-cycle electrical loads (REPS and HPEAS tables).
 DUTY_LOADS = ("P_elec", "P_actuator")
@@ -70,14 +71,21 @@ class ElectricalPowerBalance(om.ExplicitComponent):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
         loads = self.options["loads"]
+        # loads and outputs coupled to other subsystems are shared variables
+        # (components/variables.py): their units and descriptions are the registry's
         for name in loads:
-            self.add_input(name, val=np.zeros(nn), units="W", desc=f"electrical load {name}")
-        descs = {"P_demand": "electrical demand", "P_offtake": "HP-shaft power offtake per engine",
+            if name in SHARED_VARIABLES:
+                add_shared_input(self, name, val=np.zeros(nn))
+            else:
+                self.add_input(name, val=np.zeros(nn), units="W", desc=f"electrical load {name}")
+        descs = {"P_demand": "electrical demand", "P_offtake": None,
                  "P_ipp_elec": "electrical power of the IPP starter-generator",
-                 "P_ipp_load": "shaft load of the IPP starter-generator",
-                 "Q_generator": "generator heat"}
-        for out in descs:
-            self.add_output(out, val=np.zeros(nn), units="W", ref=1e5, desc=descs[out])
+                 "P_ipp_load": None, "Q_generator": None}
+        for out, desc in descs.items():
+            if desc is None:
+                add_shared_output(self, out, val=np.zeros(nn), ref=1e5)
+            else:
+                self.add_output(out, val=np.zeros(nn), units="W", ref=1e5, desc=desc)
         eta = self.options["efficiency"]
         self.declare_partials("P_demand", loads, rows=ar, cols=ar, val=1.0)
         self.declare_partials("Q_generator", loads, rows=ar, cols=ar, val=1.0 / eta - 1.0)

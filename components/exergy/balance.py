@@ -19,6 +19,7 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import G0
+from t2t_mdao.components.variables import add_shared_input
 
 #: Subsystems whose destruction rates are summed (promoted input names Xdot_des_<name>).
 SUBSYSTEMS = ("PS", "AVS", "APTMS", "FTMS")
@@ -54,7 +55,7 @@ class SubsystemExergyDestruction(om.ExplicitComponent):
     def setup(self):
         nn, name = self.options["num_nodes"], self.options["name"]
         ar = np.arange(nn)
-        self.add_input("T0", val=288.15 * np.ones(nn), units="K", desc="dead-state temperature")
+        add_shared_input(self, "T0", val=288.15 * np.ones(nn))
         for term, desc in self.options["terms"].items():
             self.add_input(term, val=np.zeros(nn), units="W/K", desc=desc)
         self.add_output(f"Sgen_{name}", val=np.zeros(nn), units="W/K", ref=1e3,
@@ -116,17 +117,20 @@ class VehicleExergyBalance(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        ins = [("W_fuel_engines", "kg/s", 1.0, "installed engine fuel flow"),
-               ("W_fuel_ipp", "kg/s", 0.0, "IPP fuel flow"),
-               ("H_star", "J/kg", 4.32e7, "fuel flow exergy"), ("V", "m/s", 200.0, "airspeed"),
-               ("V_rate", "m/s**2", 0.0, "rate of change of airspeed"),
-               ("h_rate", "m/s", 0.0, "altitude rate"), ("mass", "kg", 1e5, "vehicle mass"),
-               ("T_amb", "K", 288.15, "ambient temperature"),
-               ("T0", "K", 288.15, "dead-state temperature")]
-        ins += [(f"Xdot_des_{s}", "W", 0.0, f"exergy destruction rate of the {s}")
+        # (name, start value[, units, description]): without units and description, a
+        # shared variable (components/variables.py)
+        ins = [("W_fuel_engines", 1.0), ("W_fuel_ipp", 0.0),
+               ("H_star", 4.32e7, "J/kg", "fuel flow exergy"), ("V", 200.0),
+               ("V_rate", 0.0, "m/s**2", "rate of change of airspeed"),
+               ("h_rate", 0.0, "m/s", "altitude rate"), ("mass", 1e5, "kg", "vehicle mass"),
+               ("T_amb", 288.15), ("T0", 288.15)]
+        ins += [(f"Xdot_des_{s}", 0.0, "W", f"exergy destruction rate of the {s}")
                 for s in SUBSYSTEMS]
-        for name, units, val, desc in ins:
-            self.add_input(name, val=val * np.ones(nn), units=units, desc=desc)
+        for name, val, *own in ins:
+            if own:
+                self.add_input(name, val=val * np.ones(nn), units=own[0], desc=own[1])
+            else:
+                add_shared_input(self, name, val=val * np.ones(nn))
         for name, units, ref, desc in (
                 ("Xdot_fuel", "W", 1e7, "fuel exergy flow mdot (H* + V^2/2)"),
                 ("P_mech", "W", 1e7, "mechanical power m (g dh/dt [+ V dV/dt])"),

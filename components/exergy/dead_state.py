@@ -4,6 +4,7 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import P_STD, T_STD
+from t2t_mdao.components.variables import add_shared_input, add_shared_output
 
 
 class DeadState(om.ExplicitComponent):
@@ -31,9 +32,9 @@ class DeadState(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        self.add_input("T_amb", val=288.15 * np.ones(nn), units="K", desc="ambient temperature")
-        self.add_input("P_amb", val=P_STD * np.ones(nn), units="Pa", desc="ambient pressure")
-        self.add_output("T0", val=288.15 * np.ones(nn), units="K", desc="dead-state temperature")
+        add_shared_input(self, "T_amb", val=288.15 * np.ones(nn))
+        add_shared_input(self, "P_amb", val=P_STD * np.ones(nn))
+        add_shared_output(self, "T0", val=288.15 * np.ones(nn))
         self.add_output("P0", val=P_STD * np.ones(nn), units="Pa", desc="dead-state pressure")
         if self.options["mode"] == "local_ambient":
             self.declare_partials("T0", "T_amb", rows=ar, cols=ar, val=1.0)

@@ -24,6 +24,7 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import LHV_JP8, P_STD, R_UNIVERSAL, T_STD
+from t2t_mdao.components.variables import add_shared_input
 
 # formation data at 298.15 K, J/mol
 DH_F = {"CO2": -393.51e3, "H2O": -241.826e3}
@@ -151,7 +152,7 @@ class FuelExergy(om.ExplicitComponent):
         if self.options["model"] == "surrogate" and self.options["surrogate"] is None:
             raise ValueError(f"{self.msginfo}: model 'surrogate' needs the surrogate option")
         ar = np.arange(nn)
-        self.add_input("T0", val=288.15 * np.ones(nn), units="K", desc="dead-state temperature")
+        add_shared_input(self, "T0", val=288.15 * np.ones(nn))
         self.add_input("P0", val=P_STD * np.ones(nn), units="Pa", desc="dead-state pressure")
         self.add_output("H_star", val=self.options["LHV"] * np.ones(nn), units="J/kg", ref=1e7,
                         desc="fuel flow exergy")

@@ -16,6 +16,7 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_ETA_0, P_STD
+from t2t_mdao.components.variables import SHARED_VARIABLES
 
 #: Static inputs (sizing outputs): name -> (shape, units, default, description).
 STATIC_INPUTS = {  # defaults: the globally sized HX 1 (PAO-air) at its design point
@@ -30,12 +31,13 @@ STATIC_INPUTS = {  # defaults: the globally sized HX 1 (PAO-air) at its design p
     "m_metal": ((1,), "kg", [20.6], "metal mass of the core"),
     "m_fluid": ((2,), "kg", [0.0268, 9.39], "fluid hold-up of each side in the core"),
 }
-#: Per-node inputs: name -> (shape after num_nodes, units, default, description).
+#: Per-node inputs: name -> (shape after num_nodes, units, default, description); ``T0`` is
+#: the mission's shared dead-state temperature (units and description of the registry).
 NODE_INPUTS = {
     "T_in": ((2,), "K", [284.45, 321.56], "inlet temperature of each side"),
     "mdot": ((2,), "kg/s", [5.1021, 1.8144], "mass flow of each side"),
     "P_in": ((2,), "Pa", [P_STD, P_STD], "inlet pressure of each side"),
-    "T0": ((), "K", 288.15, "dead-state temperature of the exergy balance"),
+    "T0": ((), SHARED_VARIABLES["T0"].units, 288.15, SHARED_VARIABLES["T0"].desc),
 }
 #: Start value of every temperature the models solve for, K.
 T_GUESS = 300.0

@@ -3,6 +3,8 @@
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.variables import add_shared_input, add_shared_output
+
 
 class ThrustSplit(om.ExplicitComponent):
     """Thrust required of each engine: ``thrust_req = thrust_required / n_engines``.
@@ -22,9 +24,8 @@ class ThrustSplit(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        self.add_input("thrust_required", val=np.ones(nn), units="N",
-                       desc="installed thrust required")
-        self.add_output("thrust_req", val=np.ones(nn), units="N", desc="thrust required per engine")
+        add_shared_input(self, "thrust_required", val=np.ones(nn))
+        add_shared_output(self, "thrust_req", val=np.ones(nn))
         self.declare_partials("thrust_req", "thrust_required", rows=ar, cols=ar,
                               val=1.0 / self.options["n_engines"])
 

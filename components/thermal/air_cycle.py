@@ -19,6 +19,7 @@ from t2t_mdao.components.constants import LHV_JP8
 from t2t_mdao.components.properties.fluids import T_REF
 from t2t_mdao.components.properties.media import get_medium
 from t2t_mdao.components.smooth import smooth_max
+from t2t_mdao.components.variables import SHARED_VARIABLES, add_shared_input
 
 
 def _nodes(comp):
@@ -226,7 +227,7 @@ class IPPCombustor(om.ExplicitComponent):
         self.add_input("T_in", val=400.0 * np.ones(nn), units="K", desc="air inlet temperature")
         self.add_input("P_in", val=3e5 * np.ones(nn), units="Pa", desc="air inlet pressure")
         self.add_input("mdot_fuel", val=0.03 * np.ones(nn), units="kg/s", desc="fuel flow")
-        self.add_input("T0", val=288.15 * np.ones(nn), units="K", desc="dead-state temperature")
+        add_shared_input(self, "T0", val=288.15 * np.ones(nn))
         self.add_output(
             "TIT", val=1200.0 * np.ones(nn), units="K", desc="turbine inlet temperature"
         )
@@ -313,7 +314,10 @@ class ShaftDynamics(om.ExplicitComponent):
         o = self.options
         self.add_input("N", val=o["N_design"] * np.ones(nn), units="rpm", desc="shaft speed")
         for n in o["drivers"] + o["loads"]:
-            self.add_input(n, val=np.zeros(nn), units="W", desc=f"shaft power {n}")
+            if n in SHARED_VARIABLES:  # e.g. the IPP generator's load P_ipp_load
+                add_shared_input(self, n, val=np.zeros(nn))
+            else:
+                self.add_input(n, val=np.zeros(nn), units="W", desc=f"shaft power {n}")
         self.add_output("N_rate", val=np.zeros(nn), units="rpm/s", desc="shaft acceleration",
                         tags=[f"dymos.state_rate_source:{o['state_name']}",
                               "dymos.state_units:rpm"])

@@ -56,6 +56,7 @@ from t2t_mdao.components.thermal.elements import (
     StreamMixer,
 )
 from t2t_mdao.components.thermal.parameters import AptmsParameters
+from t2t_mdao.components.variables import add_shared_input, add_shared_output
 
 
 class AptmsFlows(om.ExplicitComponent):
@@ -87,27 +88,27 @@ class AptmsFlows(om.ExplicitComponent):
         for n, d in (("u_hx1", "HX1 cooling-air valve"), ("u_aca", "ACA supply valve"),
                      ("u_trim", "cockpit trim-air valve")):
             self.add_input(n, val=0.5 * np.ones(nn), desc=f"{d} command (0..1)")
-        self.add_input("W_cooling_air_other", val=np.zeros(nn), units="kg/s",
-                       desc="other cooling-air users (VCS condenser air)")
-        self.add_input("T_cooling_air", val=288.15 * np.ones(nn), units="K",
-                       desc="cooling-air source temperature")
-        self.add_input("P_cooling_air", val=101325.0 * np.ones(nn), units="Pa",
-                       desc="cooling-air source pressure")
-        self.add_input("W_fuel_ipp", val=0.035 * np.ones(nn), units="kg/s",
-                       desc="IPP fuel flow (its air valve follows it)")
+        # shared variables (components/variables.py); the IPP's air valve follows W_fuel_ipp
+        add_shared_input(self, "W_cooling_air_other", val=np.zeros(nn))
+        add_shared_input(self, "T_cooling_air", val=288.15 * np.ones(nn))
+        add_shared_input(self, "P_cooling_air", val=101325.0 * np.ones(nn))
+        add_shared_input(self, "W_fuel_ipp", val=0.035 * np.ones(nn))
+        # None: a shared variable (the cooling air and the HPC bleed the engines supply)
         outs = {
             "W_hx1_air": "HX1 cooling air", "W_hx2_air": "HX2 cooling air",
             "W_hx3_air": "HX3 cooling air", "W_acm": "air-cycle flow",
             "W_ipp_air": "IPP combustor air", "W_trim": "cockpit trim air",
             "W_cockpit_cold": "cooling-turbine air to the cockpit",
             "W_aca": "cooling-turbine air to the ACA", "W_dump": "unused turbine air dumped",
-            "W_lca_pao": "LCA PAO loop flow", "W_cooling_air": "total fan bleed (all engines)",
-            "W_bleed_hpc_total": "total HPC bleed (all engines)",
-            "W_cooling_air_per_engine": "fan bleed per engine",
-            "W_bleed_hpc_per_engine": "HPC bleed per engine",
+            "W_lca_pao": "LCA PAO loop flow", "W_cooling_air": None,
+            "W_bleed_hpc_total": None, "W_cooling_air_per_engine": None,
+            "W_bleed_hpc_per_engine": None,
         }
         for n, d in outs.items():
-            self.add_output(n, val=np.ones(nn), units="kg/s", desc=d)
+            if d is None:
+                add_shared_output(self, n, val=np.ones(nn))
+            else:
+                self.add_output(n, val=np.ones(nn), units="kg/s", desc=d)
         self.add_output("P_lca_loop", val=p.lca.loop_pressure * np.ones(nn), units="Pa",
                         desc="LCA loop pressure")
         ne = float(p.n_engines)
@@ -208,7 +209,7 @@ class AptmsPressures(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        self.add_input("P_amb", val=101325.0 * np.ones(nn), units="Pa", desc="ambient pressure")
+        add_shared_input(self, "P_amb", val=101325.0 * np.ones(nn))
         self.add_output("P_supply", val=1.06e5 * np.ones(nn), units="Pa",
                         desc="conditioned-air plenum pressure (cooling-turbine exit)")
         self.add_output("P_ipp_exhaust", val=1.06e5 * np.ones(nn), units="Pa",

@@ -19,6 +19,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.smooth import smooth_cap
+from t2t_mdao.components.variables import add_shared_input, add_shared_output
 
 #: Exponent of the smooth caps at the precooler and PRSOV limits.
 CAP_P = 12.0
@@ -55,14 +56,14 @@ class BleedConditioning(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        for name, units, val, desc in (("T_hpc_exit", "K", 600.0, "HPC bleed port temperature"),
-                                       ("P_hpc_exit", "Pa", 1e6, "HPC bleed port pressure"),
-                                       ("W_bleed", "kg/s", 1.0, "total bleed flow"),
-                                       ("T_amb", "K", 288.0, "ambient temperature")):
-            self.add_input(name, val=val * np.ones(nn), units=units, desc=desc)
+        # all inputs and the conditioned bleed state are shared variables
+        # (components/variables.py)
+        for name, val in (("T_hpc_exit", 600.0), ("P_hpc_exit", 1e6), ("W_bleed", 1.0),
+                          ("T_amb", 288.0)):
+            add_shared_input(self, name, val=val * np.ones(nn))
+        add_shared_output(self, "T_bleed", val=np.ones(nn))
+        add_shared_output(self, "P_bleed", val=np.ones(nn))
         for name, units, desc in (
-            ("T_bleed", "K", "conditioned bleed temperature"),
-            ("P_bleed", "Pa", "conditioned bleed pressure"),
             ("Q_precooler", "W", "precooler heat"),
             ("Sgen_bleed", "W/K", "entropy generation of bleed conditioning"),
         ):

@@ -24,6 +24,7 @@ import openmdao.api as om
 from t2t_mdao.components.constants import COLD, HOT
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.properties.media import get_medium
+from t2t_mdao.components.variables import SHARED_VARIABLES, add_shared_input, add_shared_output
 
 #: Lower bound of the flows handed to an exchanger, kg/s (solver iterates only).
 MDOT_MIN = 1.0e-4
@@ -206,7 +207,10 @@ class HeatLoad(om.ExplicitComponent):
         self.add_input("mdot", val=np.ones(nn), units="kg/s", desc="stream flow")
         self.add_input("T_in", val=300.0 * np.ones(nn), units="K", desc="inlet temperature")
         for name in self.options["loads"]:
-            self.add_input(name, val=np.zeros(nn), units="W", desc=f"heat load {name}")
+            if name in SHARED_VARIABLES:  # a load from another subsystem (Q_bearing ...)
+                add_shared_input(self, name, val=np.zeros(nn))
+            else:
+                self.add_input(name, val=np.zeros(nn), units="W", desc=f"heat load {name}")
         self.add_output("T_out", val=300.0 * np.ones(nn), units="K", desc="outlet temperature")
         self.add_output("Q_total", val=np.zeros(nn), units="W", desc="sum of the heat loads")
         self.add_output("Sgen", val=np.zeros(nn), units="W/K", desc="entropy generation rate")
@@ -477,9 +481,9 @@ class AeroHeating(om.ExplicitComponent):
     def setup(self):
         nn, ar = _nodes(self)
         self._air = get_fluid("air")
-        self.add_input("V", val=200.0 * np.ones(nn), units="m/s", desc="true airspeed")
-        self.add_input("rho", val=1.0 * np.ones(nn), units="kg/m**3", desc="ambient density")
-        self.add_input("T_amb", val=288.15 * np.ones(nn), units="K", desc="ambient temperature")
+        add_shared_input(self, "V", val=200.0 * np.ones(nn))
+        add_shared_input(self, "rho", val=1.0 * np.ones(nn))
+        add_shared_input(self, "T_amb", val=288.15 * np.ones(nn))
         self.add_input("T", val=298.0 * np.ones(nn), units="K", desc="cockpit temperature")
         self.add_output("Q_aero", val=np.zeros(nn), units="W", desc="aero-heating into the cockpit")
         self.add_output("T_rec", val=300.0 * np.ones(nn), units="K", desc="recovery temperature")
@@ -543,13 +547,11 @@ class RamAir(om.ExplicitComponent):
 
     def setup(self):
         nn, ar = _nodes(self)
-        self.add_input("T_amb", val=288.15 * np.ones(nn), units="K", desc="ambient temperature")
-        self.add_input("P_amb", val=101325.0 * np.ones(nn), units="Pa", desc="ambient pressure")
-        self.add_input("mach", val=0.5 * np.ones(nn), desc="flight Mach number")
-        self.add_output(
-            "T_ram", val=300.0 * np.ones(nn), units="K", desc="ram-air total temperature"
-        )
-        self.add_output("P_ram", val=1.1e5 * np.ones(nn), units="Pa", desc="recovered ram pressure")
+        add_shared_input(self, "T_amb", val=288.15 * np.ones(nn))
+        add_shared_input(self, "P_amb", val=101325.0 * np.ones(nn))
+        add_shared_input(self, "mach", val=0.5 * np.ones(nn))
+        add_shared_output(self, "T_ram", val=300.0 * np.ones(nn))
+        add_shared_output(self, "P_ram", val=1.1e5 * np.ones(nn))
         self.declare_partials("T_ram", ["T_amb", "mach"], rows=ar, cols=ar)
         self.declare_partials("P_ram", ["P_amb", "mach"], rows=ar, cols=ar)
 

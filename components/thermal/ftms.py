@@ -42,6 +42,7 @@ from t2t_mdao.components.thermal.elements import (
     StreamMixer,
 )
 from t2t_mdao.components.thermal.parameters import FtmsParameters
+from t2t_mdao.components.variables import add_shared_input, add_shared_output
 
 
 def _nodes(comp):
@@ -350,12 +351,12 @@ class FtmsFlows(om.ExplicitComponent):
 
     def setup(self):
         nn, ar = _nodes(self)
-        self.add_input("W_fuel_engines", val=np.ones(nn), units="kg/s", desc="engine fuel flow")
-        self.add_input("W_fuel_ipp", val=0.035 * np.ones(nn), units="kg/s", desc="IPP fuel flow")
+        add_shared_input(self, "W_fuel_engines", val=np.ones(nn))
+        add_shared_input(self, "W_fuel_ipp", val=0.035 * np.ones(nn))
         self.add_input("u_hx5", val=0.5 * np.ones(nn), desc="HX5 ram-air valve command")
-        self.add_input("V", val=200.0 * np.ones(nn), units="m/s", desc="true airspeed")
-        self.add_input("T_ram", val=288.15 * np.ones(nn), units="K", desc="ram-air temperature")
-        self.add_input("P_ram", val=101325.0 * np.ones(nn), units="Pa", desc="ram-air pressure")
+        add_shared_input(self, "V", val=200.0 * np.ones(nn))
+        add_shared_input(self, "T_ram", val=288.15 * np.ones(nn))
+        add_shared_input(self, "P_ram", val=101325.0 * np.ones(nn))
         flows = {"W_pump": "boost-pump flow", "W_hx6_fuel": "fuel through HX6",
                  "W_hx6_bypass": "fuel bypassing HX6", "W_burn": "burn flow (engines + IPP)",
                  "W_recirc": "recirculated fuel", "W_ftms_pao": "FTMS PAO loop flow",
@@ -363,7 +364,7 @@ class FtmsFlows(om.ExplicitComponent):
                  "W_eftms_pao": "engine PAO loop flow", "W_ram_air": "HX5 ram air"}
         for n, d in flows.items():
             self.add_output(n, val=np.ones(nn), units="kg/s", desc=d)
-        self.add_output("F_ram_drag", val=np.zeros(nn), units="N", desc="ram-air momentum drag")
+        add_shared_output(self, "F_ram_drag", val=np.zeros(nn))
         for n, d in (("P_line", "fuel-line pressure"), ("P_ftms_loop", "FTMS PAO loop pressure"),
                      ("P_eftms_loop", "engine PAO loop pressure")):
             self.add_output(n, val=3e5 * np.ones(nn), units="Pa", desc=d)

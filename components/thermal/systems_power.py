@@ -5,6 +5,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.smooth import hyperbolic_max, softplus
+from t2t_mdao.components.variables import SHARED_VARIABLES, add_shared_input, add_shared_output
 
 
 class SystemsDrag(om.ExplicitComponent):
@@ -33,15 +34,22 @@ class SystemsDrag(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        self.add_input("V", val=200.0 * np.ones(nn), units="m/s", desc="true airspeed")
+        add_shared_input(self, "V", val=200.0 * np.ones(nn))
+        # flows and forces of other subsystems (W_cooling_air, F_ram_drag) are shared
+        # variables (components/variables.py)
         for name in self.options["ram_flows"]:
-            self.add_input(name, val=np.zeros(nn), units="kg/s", desc=f"ram air {name}")
+            if name in SHARED_VARIABLES:
+                add_shared_input(self, name, val=np.zeros(nn))
+            else:
+                self.add_input(name, val=np.zeros(nn), units="kg/s", desc=f"ram air {name}")
             self.declare_partials("drag_systems", name, rows=ar, cols=ar)
         for name in self.options["forces"]:
-            self.add_input(name, val=np.zeros(nn), units="N", desc=f"drag force {name}")
+            if name in SHARED_VARIABLES:
+                add_shared_input(self, name, val=np.zeros(nn))
+            else:
+                self.add_input(name, val=np.zeros(nn), units="N", desc=f"drag force {name}")
             self.declare_partials("drag_systems", name, rows=ar, cols=ar, val=1.0)
-        self.add_output("drag_systems", val=np.zeros(nn), units="N", ref=1e3,
-                        desc="drag of the thermal systems' ram air")
+        add_shared_output(self, "drag_systems", val=np.zeros(nn), ref=1e3)
         if self.options["ram_flows"]:
             self.declare_partials("drag_systems", "V", rows=ar, cols=ar)
 
@@ -118,7 +126,7 @@ class PumpingPower(om.ExplicitComponent):
             )
         self._overboard = "overboard" in sides
         if self._overboard:
-            self.add_input("P_amb", val=1e5 * np.ones(nn), units="Pa", desc="ambient pressure")
+            add_shared_input(self, "P_amb", val=1e5 * np.ones(nn))
         self.add_output("P_pumping", val=np.zeros(nn), units="W", ref=1e3,
                         desc="electrical pumping power of the fans and pumps")
         active = [j for j, m in enumerate(sides) if m != "none"]
@@ -208,7 +216,7 @@ class CoolingAirFan(om.ExplicitComponent):
         )
         self.add_input("dP_P_in", val=1e8 * np.ones((nn, 2)), units="Pa**2",
                        desc="exchanger pressure drops times inlet pressures")
-        self.add_input("P_amb", val=1e5 * np.ones(nn), units="Pa", desc="ambient pressure")
+        add_shared_input(self, "P_amb", val=1e5 * np.ones(nn))
         self.add_output("P_hx", val=1e5 * np.ones((nn, 2)), units="Pa", ref=1e5,
                         desc="exchanger inlet pressures (cooling air boosted by its fan)")
         ar = np.arange(nn)

@@ -17,6 +17,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import G0
 from t2t_mdao.components.smooth import smooth_cap, smooth_floor
+from t2t_mdao.components.variables import add_shared_input, add_shared_output
 
 #: Exponent of the Mach floor ``(M^p + M_f^p)^(1/p)`` (0.02 % above M at M = 0.3).
 MACH_FLOOR_P = 4.0
@@ -58,18 +59,23 @@ class FlightCondition(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        for name, units, val, desc in (
-            ("mach", None, 0.5, "flight Mach number"),
-            ("mach_rate", "1/s", 0.0, "rate of change of Mach"),
-            ("h_rate", "m/s", 0.0, "altitude rate"),
-            ("sos", "m/s", 300.0, "speed of sound"),
-            ("dsos_dh", "1/s", 0.0, "altitude gradient of speed of sound"),
-            ("rho", "kg/m**3", 1.0, "air density"),
+        # (name, start value[, units, description]): without units and description, a
+        # shared variable of the flight condition (components/variables.py)
+        for name, val, *own in (
+            ("mach", 0.5),
+            ("mach_rate", 0.0, "1/s", "rate of change of Mach"),
+            ("h_rate", 0.0, "m/s", "altitude rate"),
+            ("sos", 300.0, "m/s", "speed of sound"),
+            ("dsos_dh", 0.0, "1/s", "altitude gradient of speed of sound"),
+            ("rho", 1.0),
         ):
-            self.add_input(name, val=val * np.ones(nn), units=units, desc=desc)
+            if own:
+                self.add_input(name, val=val * np.ones(nn), units=own[0], desc=own[1])
+            else:
+                add_shared_input(self, name, val=val * np.ones(nn))
         self.add_output("mach_aero", val=0.5 * np.ones(nn),
                         desc="aerodynamic Mach number (smoothly floored)")
-        self.add_output("V", val=150.0 * np.ones(nn), units="m/s", desc="true airspeed")
+        add_shared_output(self, "V", val=150.0 * np.ones(nn))
         self.add_output("q", val=1e4 * np.ones(nn), units="Pa", desc="dynamic pressure")
         self.add_output("gamma", val=np.zeros(nn), units="rad", desc="flight-path angle")
         self.add_output("V_rate", val=np.zeros(nn), units="m/s**2", desc="rate of change of V")
@@ -243,8 +249,7 @@ class ThrustRequired(om.ExplicitComponent):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
         if self.options["systems_drag"]:
-            self.add_input("drag_systems", val=np.zeros(nn), units="N",
-                           desc="momentum drag of the thermal systems' ram air")
+            add_shared_input(self, "drag_systems", val=np.zeros(nn))
             self.declare_partials("thrust_required", "drag_systems", rows=ar, cols=ar, val=1.0)
         self.add_input("CD", val=0.02 * np.ones(nn), desc="drag coefficient")
         self.add_input("q", val=1e4 * np.ones(nn), units="Pa", desc="dynamic pressure")
@@ -254,8 +259,7 @@ class ThrustRequired(om.ExplicitComponent):
         self.add_input("S_ref", val=478.0, units="m**2", desc="reference wing area",
                        tags=["dymos.static_target"])
         self.add_output("drag", val=1e5 * np.ones(nn), units="N", desc="aerodynamic drag")
-        self.add_output("thrust_required", val=1e5 * np.ones(nn), units="N",
-                        desc="installed thrust required")
+        add_shared_output(self, "thrust_required", val=1e5 * np.ones(nn))
         zc = np.zeros(nn, dtype=int)
         self.declare_partials("drag", ["CD", "q"], rows=ar, cols=ar)
         self.declare_partials("drag", "S_ref", rows=ar, cols=zc)
@@ -310,9 +314,9 @@ class DragExergyDestruction(om.ExplicitComponent):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
         self.add_input("drag", val=np.ones(nn), units="N", desc="aerodynamic drag")
-        self.add_input("V", val=np.ones(nn), units="m/s", desc="true airspeed")
-        self.add_input("T_amb", val=288.15 * np.ones(nn), units="K", desc="ambient temperature")
-        self.add_input("T0", val=288.15 * np.ones(nn), units="K", desc="dead-state temperature")
+        add_shared_input(self, "V", val=np.ones(nn))
+        add_shared_input(self, "T_amb", val=288.15 * np.ones(nn))
+        add_shared_input(self, "T0", val=288.15 * np.ones(nn))
         self.add_output("Xdot_des", val=np.ones(nn), units="W",
                         desc="exergy destruction rate of the drag")
         self.declare_partials("Xdot_des", ["drag", "V", "T_amb", "T0"], rows=ar, cols=ar)

@@ -3,6 +3,8 @@
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.variables import add_shared_input
+
 
 class FuelConsumption(om.ExplicitComponent):
     """Rates of the fuel states: tank mass and the fuel used by the engines and the IPP.
@@ -24,9 +26,8 @@ class FuelConsumption(om.ExplicitComponent):
     def setup(self):
         nn = self.options["num_nodes"]
         ar = np.arange(nn)
-        self.add_input("W_fuel_engines", val=np.ones(nn), units="kg/s",
-                       desc="installed engine fuel flow")
-        self.add_input("W_fuel_ipp", val=np.zeros(nn), units="kg/s", desc="IPP fuel flow")
+        add_shared_input(self, "W_fuel_engines", val=np.ones(nn))
+        add_shared_input(self, "W_fuel_ipp", val=np.zeros(nn))
         self.add_output("m_fuel_rate", val=-np.ones(nn), units="kg/s",
                         tags=["dymos.state_rate_source:m_fuel", "dymos.state_units:kg"],
                         desc="rate of change of the fuel in the tanks")

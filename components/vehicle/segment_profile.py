@@ -3,6 +3,8 @@
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.variables import SHARED_VARIABLES, add_shared_output
+
 
 class SegmentProfile(om.ExplicitComponent):
     """Signals ``y(t) = y_start + (y_end - y_start) t_phase / duration`` and their rates.
@@ -25,7 +27,9 @@ class SegmentProfile(om.ExplicitComponent):
     num_nodes : int
     duration : float, s, duration of the segment
     signals : dict
-        ``{name: (start, end, units, description)}``.
+        ``{name: (start, end, units, description)}``. A signal named as a shared variable
+        (``h``, ``mach``: components/variables.py) is declared with the registry's
+        description and must be in its units.
     """
 
     def initialize(self):
@@ -39,7 +43,13 @@ class SegmentProfile(om.ExplicitComponent):
         self.add_input("t_phase", val=np.zeros(nn), units="s", desc="time since phase start")
         for name, (y0, y1, units, desc) in self.options["signals"].items():
             rate_units = "1/s" if units is None else f"{units}/s"
-            self.add_output(name, val=y0 * np.ones(nn), units=units, desc=desc)
+            if name in SHARED_VARIABLES:
+                if units != SHARED_VARIABLES[name].units:
+                    raise ValueError(f"{self.msginfo}: signal {name!r} in {units!r}; the shared "
+                                     f"variable is in {SHARED_VARIABLES[name].units!r}")
+                add_shared_output(self, name, val=y0 * np.ones(nn))
+            else:
+                self.add_output(name, val=y0 * np.ones(nn), units=units, desc=desc)
             self.add_output(f"{name}_rate", val=np.zeros(nn), units=rate_units,
                             desc=f"rate of change of {desc}")
             slope = (y1 - y0) / self.options["duration"]

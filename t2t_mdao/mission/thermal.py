@@ -49,6 +49,7 @@ from t2t_mdao.components.thermal.ftms import (
 )
 from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
+from t2t_mdao.components.variables import SHARED_VARIABLES
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.mission.builders import SubsystemBuilder
 
@@ -262,8 +263,9 @@ class ThermalSystem(SubsystemBuilder):
         for i in ("2", "3"):
             ode.connect(f"hx{i}.dP", f"hx{i}_dP")
         total = ode.add_subsystem("hx_pumping", om.AddSubtractComp())
-        total.add_equation("P_hx_pumping", [f"P_{i}" for i in HX_IDS], vec_size=nn, units="W",
-                           desc="pumping power of the exchangers' streams")
+        pumping = SHARED_VARIABLES["P_hx_pumping"]
+        total.add_equation("P_hx_pumping", [f"P_{i}" for i in HX_IDS], vec_size=nn,
+                           units=pumping.units, desc=pumping.desc)
         for i in HX_IDS:
             ode.connect(f"hx{i}_pumping.P_pumping", f"hx_pumping.P_{i}")
         ode.promotes("hx_pumping", outputs=["P_hx_pumping"])

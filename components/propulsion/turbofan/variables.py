@@ -4,20 +4,28 @@
 ``Turbofan`` component, :data:`OUTPUTS` (name, units, description), the installed totals
 :data:`TOTALS`, and the tables that set which outputs exist and depend on which inputs
 (:data:`LIMIT_OUTPUTS`, :data:`NO_THRUST_REQ`, :data:`DEPENDS`).
+
+Every input, and the output ``oil_heat``, is a variable the engine shares with the rest of
+the mission ODE: its units and description are those of the registry
+(:data:`~t2t_mdao.components.variables.SHARED_VARIABLES`).
 """
 
-#: Inputs per node: (name, units, default, description). Flows and power are per engine.
-INPUTS = (
-    ("T_amb", "K", 288.15, "ambient static temperature"),
-    ("P_amb", "Pa", 101325.0, "ambient static pressure"),
-    ("mach", None, 0.0, "flight Mach number"),
-    ("thrust_req", "N", 40e3, "net thrust required from one engine"),
-    ("W_bleed_fan", "kg/s", 0.0,
-     "fan (bypass) bleed air extracted at the fan-exit state, per engine"),
-    ("W_bleed_hpc", "kg/s", 0.0, "HPC bleed air extracted at the HPC-exit state, per engine"),
-    ("P_offtake", "W", 0.0, "HP-shaft power offtake (generator), per engine"),
-    ("T_fuel", "K", 298.15, "fuel temperature at the combustor inlet"),
-)
+from t2t_mdao.components.variables import SHARED_VARIABLES
+
+
+def _shared(name):
+    """``(units, description)`` of a shared variable."""
+    var = SHARED_VARIABLES[name]
+    return var.units, var.desc
+
+
+#: Inputs per node: (name, units, default, description). Flows and power are per engine;
+#: units and descriptions from the registry of shared variables.
+INPUTS = tuple((name, _shared(name)[0], default, _shared(name)[1])
+               for name, default in (("T_amb", 288.15), ("P_amb", 101325.0), ("mach", 0.0),
+                                     ("thrust_req", 40e3), ("W_bleed_fan", 0.0),
+                                     ("W_bleed_hpc", 0.0), ("P_offtake", 0.0),
+                                     ("T_fuel", 298.15)))
 INPUT_NAMES = tuple(i[0] for i in INPUTS)
 _IREQ = INPUT_NAMES.index("thrust_req")
 
@@ -66,7 +74,7 @@ OUTPUTS = (
     ("Pt9", "Pa", "exhaust total pressure (after tailpipe and velocity losses)"),
     ("HPT_power", "W", "HPT shaft power"),
     ("LPT_power", "W", "LPT shaft power"),
-    ("oil_heat", "W", "bearing/oil heat rejected to the engine PAO loop (shaft losses)"),
+    ("oil_heat", *_shared("oil_heat")),
     ("S_gen_inlet", "W/K", "entropy generation rate, inlet"),
     ("S_gen_fan", "W/K", "entropy generation rate, fan"),
     ("S_gen_hpc", "W/K", "entropy generation rate, HPC"),
