@@ -2,7 +2,7 @@
 
 ``cases/baseline.toml`` (README, "Python API"): the air vehicle, four turbofans, the
 electrical and actuation loads, the APTMS and FTMS with their controllers and the six
-exchangers in the original lumped model (T2T-SPEC 7.7): the fuel calibration case.
+exchangers in the original lumped model (docs/model.md §7.9): the fuel calibration case.
 
 Run time: about 3-5 min on two cores (README: 170-220 s with nothing else
 running; 290 s measured beside other jobs).

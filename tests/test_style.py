@@ -48,3 +48,20 @@ def test_no_module_imports_a_higher_layer():
                     if target is not None and target > own:
                         upward.append(f"{module} imports {node.module}")
     assert not upward, "\n".join(upward)
+
+
+#: Names of documents outside the repository that the code once cited.
+OUTSIDE_DOCUMENTS = ("T2T-SPEC", "../shared", "NUMERICS.md", "INTERFACES.md")
+
+
+def test_nothing_cites_a_document_outside_the_repository():
+    # code, cases and docs cite docs/model.md and docs/numerics.md, never the files the
+    # project was specified from (a reader of the repository does not have them)
+    files = [p for pattern in ("*.py", "*.md", "*.toml", "*.csv")
+             for p in ROOT.rglob(pattern)
+             if not any(part.startswith(".") or part == "reports" for part in
+                        p.relative_to(ROOT).parts)]
+    this = Path(__file__).resolve()
+    found = [f"{p.relative_to(ROOT)}: {name}" for p in files if p.resolve() != this
+             for name in OUTSIDE_DOCUMENTS if name in p.read_text(errors="replace")]
+    assert not found, found
