@@ -20,6 +20,8 @@ param
     A ``dataclasses.field`` with the parameter's metadata.
 range_text
     The allowed range of a field as text (``0 < eta <= 1``).
+number_text
+    A number (a range bound) as the messages write it.
 check
     A value checked against a field's metadata (returns it or raises ``ValueError``).
 describe
@@ -86,8 +88,8 @@ def param(default=dataclasses.MISSING, units=None, doc="", lo=None, hi=None, lo_
     return dataclasses.field(default=default, metadata=metadata)
 
 
-def _bound(value):
-    """A range bound: short (``1e+06``) where that is exact, else in full."""
+def number_text(value):
+    """A number as the messages write it: short (``1e+06``) where that is exact, else in full."""
     text = f"{value:g}"
     return text if float(text) == value else repr(value)
 
@@ -97,10 +99,10 @@ def range_text(meta, name):
     lo, hi = meta.get("lo"), meta.get("hi")
     if lo is None and hi is None:
         return ""
-    text = f"{_bound(lo)} {'<' if meta.get('lo_open') else '<='} " if lo is not None else ""
+    text = f"{number_text(lo)} {'<' if meta.get('lo_open') else '<='} " if lo is not None else ""
     text += name
     if hi is not None:
-        text += f" {'<' if meta.get('hi_open') else '<='} {_bound(hi)}"
+        text += f" {'<' if meta.get('hi_open') else '<='} {number_text(hi)}"
     return text
 
 

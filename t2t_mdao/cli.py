@@ -1,14 +1,19 @@
 """The ``t2t`` command line.
 
 Exit status: 0 on success; 2 for a user error (bad case file, unknown HX id, out-of-bounds
-value, infeasible duty, missing file), with a one-line message naming the field and the
-allowed range and no traceback; 1 for an internal failure.
+value, infeasible duty, missing file, a mission the model cannot fly), with a one-line
+message naming the field and the allowed range and no traceback; 130/143 when stopped by
+SIGINT/SIGTERM; 1 for a model that found no solution or an internal failure (one line, the
+traceback in a log).
 """
 
 import argparse
+import os
+import signal
 import sys
 import time
 import warnings
+from pathlib import Path
 
 from t2t_mdao.errors import UserInputError
 
@@ -92,6 +97,8 @@ def build_parser():
     """The ``t2t`` argument parser (one sub-command per study)."""
     parser = _Parser(prog="t2t", description="Tip-to-tail aircraft energy and thermal MDAO.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    #: the sub-commands' parsers, by name
+    parser.commands = sub.choices
 
     p = sub.add_parser("size-hx", help="per-HX minimum-mass sizing (local and global)",
                        description="Minimum-mass sizing of the heat exchangers at their design "
@@ -126,7 +133,7 @@ def build_parser():
                    help="start point (default: the case's optimize.start)")
     p.add_argument("--maxiter", type=int, default=None, help="optimizer iterations")
     p.add_argument("--out", default=None,
-                   help="output folder (default reports/<case name>/)")
+                   help="output folder (default reports/<case name>_optimized/)")
     p.set_defaults(func=_cmd_optimize)
 
     p = sub.add_parser("report", help="rebuild plots and report.html from a run's recorder")
@@ -143,30 +150,69 @@ def build_parser():
     return parser
 
 
+def _one_line(exc):
+    """An exception's message on one line."""
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _kept(exc):
+    """Where a failed run's partial results were kept, for the message (or "")."""
+    folder = getattr(exc, "failed_folder", None)
+    return f" (partial results and error.log in {folder})" if folder is not None else ""
+
+
+def _error_log(command, exc):
+    """Write the traceback of an internal error to a log file; return its path."""
+    import tempfile
+    import traceback
+
+    folder = getattr(exc, "failed_folder", None)
+    if folder is not None:
+        return folder / "error.log"  # RunFolder wrote it
+    path = Path(tempfile.gettempdir()) / (f"t2t-{command}-{time.strftime('%Y%m%d-%H%M%S')}-"
+                                          f"{os.getpid()}.log")
+    path.write_text("".join(traceback.format_exception(type(exc), exc, exc.__traceback__)))
+    return path
+
+
 def main(argv=None):
-    """Entry point of the ``t2t`` console script."""
+    """Entry point of the ``t2t`` console script.
+
+    Every failure ends in one line on stderr: a user error (exit 2) names the field; an
+    interrupt by SIGINT or SIGTERM (exit 130 or 143) and a model that found no solution
+    (exit 1) say where the partial results are; an internal error (exit 1) gives the path of
+    a log with its traceback. An interrupted or failed run leaves the results of the
+    run before it as they were (:class:`~t2t_mdao.output.RunFolder`).
+    """
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # said by the sub-command's parser, whose usage line it is
+        parser.commands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
     warnings.filterwarnings("ignore", category=DeprecationWarning)
+    prefix = f"t2t {args.command}"
+    from openmdao.core.analysis_error import AnalysisError
+
+    from t2t_mdao.output import stop_on_signals
+
     try:
-        args.func(args)
+        with stop_on_signals():
+            args.func(args)
     except UserInputError as exc:
-        print(f"t2t {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"t2t {args.command}: interrupted", file=sys.stderr)
+        print(f"{prefix}: error: {_one_line(exc)}{_kept(exc)}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt as exc:
+        code = getattr(exc, "exit_code", 128 + signal.SIGINT)
+        print(f"{prefix}: interrupted by {signal.Signals(code - 128).name}; earlier results "
+              f"left as they were{_kept(exc)}", file=sys.stderr)
+        return code
+    except AnalysisError as exc:
+        # a model or solver that found no physical solution: one line, status 1
+        print(f"{prefix}: analysis failed: {_one_line(exc)}{_kept(exc)}", file=sys.stderr)
         return 1
-    except Exception as exc:
-        from openmdao.core.analysis_error import AnalysisError
-
-        if isinstance(exc, AnalysisError):
-            # a model or solver that found no physical solution: one line, status 1
-            print(f"t2t {args.command}: analysis failed: {exc}", file=sys.stderr)
-            return 1
-        import traceback  # internal failure: keep the traceback for the bug report
-
-        traceback.print_exc()
-        print(f"t2t {args.command}: internal error: {exc}", file=sys.stderr)
+    except Exception as exc:  # an internal failure: its traceback goes to a log
+        log = _error_log(args.command, exc)
+        print(f"{prefix}: internal error: {type(exc).__name__}: {_one_line(exc)} (traceback in "
+              f"{log})", file=sys.stderr)
         return 1
     return 0
 

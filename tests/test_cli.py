@@ -156,3 +156,33 @@ def test_module_entry_point(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "t2t_mdao", "size-hx", "--hx", "0"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "--hx '0'" in proc.stderr
+
+
+@pytest.mark.parametrize("error,code,fragment", [
+    (RuntimeError("a bug\nover two lines"), 1,
+     "internal error: RuntimeError: a bug over two lines"),
+    ("analysis", 1, "analysis failed: no solution"),
+    (KeyboardInterrupt(), 130, "interrupted by SIGINT"),
+])
+def test_every_failure_is_one_line(monkeypatch, tmp_path, capsys, error, code, fragment):
+    import tempfile
+
+    import openmdao.api as om
+
+    import t2t_mdao.studies.run as run
+
+    def fail(*args, **kwargs):
+        raise om.AnalysisError("no\nsolution") if error == "analysis" else error
+
+    monkeypatch.setattr(run, "run_case", fail)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where the log goes
+    rc, out, err = _run(["run", "case.toml"], capsys)
+    lines = err.strip().splitlines()
+    assert rc == code and len(lines) == 1 and lines[0].startswith("t2t run: ")
+    assert fragment in lines[0] and "Traceback" not in out + err
+    logs = list(tmp_path.glob("t2t-run-*.log"))
+    if code == 1 and error != "analysis":  # an internal error: its traceback in a log
+        assert len(logs) == 1 and str(logs[0]) in lines[0]
+        assert "Traceback" in logs[0].read_text() and "a bug" in logs[0].read_text()
+    else:
+        assert not logs

@@ -84,7 +84,7 @@ def test_bad_mission_case(tmp_path, capsys, text, profile, duty, fragments):
 def test_report_of_a_folder_that_is_not_a_run(tmp_path, capsys):
     rc = main(["report", str(tmp_path)])
     err = capsys.readouterr().err
-    assert rc == 2 and "no summary.json" in err and len(err.strip().splitlines()) == 1
+    assert rc == 2 and "summary.json does not exist" in err and len(err.strip().splitlines()) == 1
 
 
 def _fake_run(folder, fuel, exergy_total, s_cold, optimized=None):
@@ -125,4 +125,4 @@ def test_compare_tabulates_runs_and_writes_its_files(tmp_path, capsys):
 def test_compare_of_a_folder_that_is_not_a_run(tmp_path, capsys):
     rc = main(["compare", str(tmp_path)])
     err = capsys.readouterr().err
-    assert rc == 2 and "no summary.json" in err and len(err.strip().splitlines()) == 1
+    assert rc == 2 and "summary.json does not exist" in err and len(err.strip().splitlines()) == 1

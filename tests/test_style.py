@@ -65,3 +65,18 @@ def test_nothing_cites_a_document_outside_the_repository():
     found = [f"{p.relative_to(ROOT)}: {name}" for p in files if p.resolve() != this
              for name in OUTSIDE_DOCUMENTS if name in p.read_text(errors="replace")]
     assert not found, found
+
+
+def test_every_shipped_case_file_and_table_is_installed():
+    # a non-editable install carries only what package-data names: a shipped case whose
+    # table is left out cannot run from an installed `t2t`
+    import fnmatch
+    import tomllib
+
+    globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "package-data"]["t2t_mdao.cases"]
+    cases = ROOT / "cases"
+    shipped = [p.relative_to(cases).as_posix() for p in cases.rglob("*")
+               if p.is_file() and p.suffix not in (".py", ".pyc")]
+    missing = [name for name in shipped if not any(fnmatch.fnmatch(name, g) for g in globs)]
+    assert not missing, missing

@@ -37,6 +37,43 @@ NASA_CP = {
 }
 FUEL_EXERGY_MODELS = ("lhv", "surrogate")
 
+#: Physical range of each numeric column of the surrogate table (``jp8_surrogate.csv``), as
+#: keyword arguments of a range check: liquid hydrocarbons are 600-1000 kg/m^3, the C7-C16
+#: compounds of a jet-fuel surrogate 98-230 g/mol, their tabulated formation Gibbs energies a
+#: few hundred to ~1,300 kJ/kg (the limits only catch units and typing mistakes).
+SURROGATE_RANGES = {
+    "density_kg_m3": dict(lo=0.0, hi=2000.0, lo_open=True),
+    "molar_mass_g_mol": dict(lo=0.0, hi=1000.0, lo_open=True),
+    "mole_fraction": dict(lo=0.0, hi=1.0, lo_open=True),
+    "dg_f0_kJ_per_kg_as_tabulated": dict(lo=-1.0e5, hi=1.0e5),
+}
+#: Physical range of each numeric column of the formation-data table
+#: (``jp8_surrogate_thermo.csv``): gas-phase formation enthalpies of hydrocarbons are
+#: -400..+100 kJ/mol, ideal-gas heat capacities at 298 K 100-400 J/(mol K).
+THERMO_RANGES = {
+    "dh_f0_gas_kJ_per_mol": dict(lo=-1.0e4, hi=1.0e4),
+    "cp_gas_298_J_per_mol_K": dict(lo=0.0, hi=2000.0, lo_open=True),
+}
+#: Largest allowed ``|sum of the mole fractions - 1|`` (the mixture is normalized to sum 1).
+#: The specification's fractions are given to two decimals and sum to 0.99: rounding six
+#: fractions to 0.01 moves the sum by up to 0.03, a typing mistake (a lost compound or digit)
+#: by more.
+MOLE_FRACTION_SUM_TOL = 0.02
+
+
+def check_mole_fractions(x):
+    """The mole fractions ``x`` (finite, in ``(0, 1]``) sum to 1 within
+    :data:`MOLE_FRACTION_SUM_TOL`; raises a one-line ``ValueError`` otherwise."""
+    x = np.asarray(x, dtype=float)
+    if x.size == 0 or not np.all(np.isfinite(x)) or np.any(x <= 0.0) or np.any(x > 1.0):
+        raise ValueError(f"mole fractions {x.tolist()} must be finite numbers in (0, 1]")
+    total = float(x.sum())
+    if abs(total - 1.0) > MOLE_FRACTION_SUM_TOL:
+        raise ValueError(f"the mole fractions sum to {total:.6g}; allowed "
+                         f"{1.0 - MOLE_FRACTION_SUM_TOL:g} <= sum <= "
+                         f"{1.0 + MOLE_FRACTION_SUM_TOL:g}")
+    return x
+
 
 def _cp_integrals(a, T):
     """Polynomial cp/R = sum a_k T^k: return int_298^T cp dT / R and int cp/T dT / R."""
@@ -64,13 +101,15 @@ class SurrogateFuel:
     ----------
     compounds : list of dict
         Each with ``formula``, ``molar_mass_g_mol``, ``mole_fraction``,
-        ``dg_f0_kJ_per_kg_as_tabulated``, ``dh_f0_gas_kJ_per_mol``, ``cp_gas_298_J_per_mol_K``.
+        ``dg_f0_kJ_per_kg_as_tabulated``, ``dh_f0_gas_kJ_per_mol``, ``cp_gas_298_J_per_mol_K``
+        (checked cell by cell by :func:`~t2t_mdao.config.data.read_jp8_surrogate`; here only
+        the mole fractions, :func:`check_mole_fractions`).
     """
 
     def __init__(self, compounds):
         self.ab = np.array([parse_formula(c["formula"]) for c in compounds], dtype=float)
         self.M = np.array([float(c["molar_mass_g_mol"]) for c in compounds]) * 1e-3  # kg/mol
-        x = np.array([float(c["mole_fraction"]) for c in compounds])
+        x = check_mole_fractions([float(c["mole_fraction"]) for c in compounds])
         self.x = x / x.sum()
         dgf = np.array([float(c["dg_f0_kJ_per_kg_as_tabulated"]) for c in compounds]) * 1e3 * self.M
         dhf = np.array([float(c["dh_f0_gas_kJ_per_mol"]) for c in compounds]) * 1e3

@@ -11,6 +11,17 @@ FIN_DIMENSION_DESC = {
     "t_f": "fin thickness",
     "t": "parting-plate thickness",
 }
+#: Physical range ``(lo, hi)`` of each dimension of an exchanger design: the fin dimensions in
+#: mm, the core length ``L`` in m. A value outside is a unit or typing mistake, not a design.
+#: From compact plate-fin practice (Kays & London, *Compact Heat Exchangers*, offset-strip
+#: surfaces; Shah & Sekulic, *Fundamentals of Heat Exchanger Design*, ch. 8): fin spacing
+#: 0.5-6 mm (down to ~0.1 mm for micro surfaces), plate spacings (fin heights) 2-19 mm,
+#: strips 2.5-13 mm long (a longer strip tends to a plain fin), fins 0.05-0.3 mm thick (foils
+#: down to ~0.02 mm), parting plates 0.5-2 mm, cores of centimetres to a few metres. The
+#: upper limits are widened to contain the sizing bounds of ``cases/data/hx_bounds.csv``
+#: (parting plates up to 19 mm) and every shipped design.
+DESIGN_RANGES = {"s": (0.1, 20.0), "h": (0.5, 50.0), "l": (0.5, 100.0), "t_f": (0.02, 2.0),
+                 "t": (0.1, 25.0), "L": (0.005, 5.0)}
 
 
 class PlateFinGeometry(om.ExplicitComponent):

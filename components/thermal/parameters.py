@@ -70,11 +70,18 @@ def _override(obj, values, where):
             if not isinstance(val, bool):
                 raise ValueError(f"{where}.{key} = {val!r} must be true or false")
             changes[key] = val
-        elif isinstance(cur, (int, float)):
+        elif isinstance(cur, int):  # a count: 4.0 or 4.5 engines is no count
+            if isinstance(val, bool) or not isinstance(val, int):
+                raise ValueError(f"{where}.{key} = {val!r} must be a whole number")
+            changes[key] = check(val, names[key], where)
+        elif isinstance(cur, float):
             if isinstance(val, bool) or not isinstance(val, (int, float)):
                 raise ValueError(f"{where}.{key} = {val!r} must be a number")
-            changes[key] = check(type(cur)(val) if isinstance(cur, float) else val,
-                                 names[key], where)
+            changes[key] = check(float(val), names[key], where)
+        elif isinstance(cur, str):
+            if not isinstance(val, str):
+                raise ValueError(f"{where}.{key} = {val!r} must be a text")
+            changes[key] = val
         else:
             changes[key] = val
     new = dataclasses.replace(obj, **changes)

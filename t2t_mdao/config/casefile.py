@@ -5,16 +5,82 @@ reports the first problem as a :class:`~t2t_mdao.errors.UserInputError` whose on
 message names the dotted field and the allowed range, for example::
 
     case.toml: hx_sizing.eta_0 = 1.5 is out of range; allowed 0 < eta_0 <= 1
+
+:func:`check_number` is the same check for a number of a data table (a CSV cell, a JSON
+value), :func:`case_section` the ``[case]`` table every case file may hold (its ``name`` a
+folder name).
 """
 
 import copy
 import math
+import re
 import tomllib
 from pathlib import Path
 
+from t2t_mdao.components.parameters import range_text
 from t2t_mdao.errors import UserInputError
 
 REQUIRED = object()
+
+
+def short_name(name):
+    """The last identifier of a dotted or spaced name, the name an allowed range is written
+    with: ``"segment 3 mach_end"`` -> ``"mach_end"``, ``"hx_sizing.eta_0"`` -> ``"eta_0"``,
+    ``"hx_sizing.pressure_Pa.2[1]"`` -> ``"pressure_Pa"`` (ids and indices are skipped)."""
+    words = re.findall(r"[A-Za-z_]\w*", name)
+    return words[-1] if words else name
+
+
+def check_number(raw, name, where="", lo=None, hi=None, lo_open=False, hi_open=False):
+    """A finite number inside its physical range, from a number or the text of a table cell.
+
+    The one check of a number a user gives, with its one-line message
+    ``<where><name> = <value> is out of range; allowed <lo> <= <short name> <= <hi>`` (or
+    ``is empty``, ``is not a number``, ``is not finite``).
+
+    Parameters
+    ----------
+    raw : str or float
+        The value: the text of a CSV cell or a number (a TOML or JSON value).
+    name : str
+        What the value is, as the message names it (``"segment 3 mach_end"``,
+        ``"hx_sizing.eta_0"``); its last identifier (:func:`short_name`) is the name in the
+        range (``0 <= mach_end <= 0.95``).
+    where : str
+        Message prefix (a file name and a colon).
+    lo, hi : float, optional
+        Allowed range (``None``: unbounded on that side), inclusive unless ``lo_open`` /
+        ``hi_open``.
+    lo_open, hi_open : bool
+        Exclude the bound itself.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    UserInputError
+        The value is empty, not a number, not finite or outside its range.
+    """
+    allowed = range_text(dict(lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open), short_name(name))
+    tail = f"; allowed {allowed}" if allowed else ""
+    if raw is None or (isinstance(raw, str) and not raw.strip()):
+        raise UserInputError(f"{where}{name} is empty; expected a number{tail}")
+    if isinstance(raw, bool) or not isinstance(raw, (str, int, float)):
+        raise UserInputError(f"{where}{name} = {raw!r} is not a number{tail}")
+    shown = raw.strip() if isinstance(raw, str) else repr(raw)
+    try:
+        value = float(raw)
+    except ValueError:
+        raise UserInputError(f"{where}{name} = {shown!r} is not a number{tail}") from None
+    if not math.isfinite(value):
+        raise UserInputError(f"{where}{name} = {shown} is not finite{tail}")
+    lo_bad = lo is not None and (value <= lo if lo_open else value < lo)
+    hi_bad = hi is not None and (value >= hi if hi_open else value > hi)
+    if lo_bad or hi_bad:
+        raise UserInputError(f"{where}{name} = {shown} is out of range; allowed {allowed}")
+    return value
 
 
 class Field:
@@ -38,10 +104,15 @@ class Field:
         What the field means (with units).
     path : bool
         The field names a file, relative to the folder of the case file that gives it.
+    pattern : str, optional
+        For texts: a regular expression the whole value must match.
+    rule : str
+        The pattern in words, for messages and the case-field reference.
     """
 
     def __init__(self, kind, default=REQUIRED, lo=None, hi=None, lo_open=False, hi_open=False,
-                 choices=None, length=None, item=None, doc="", path=False):
+                 choices=None, length=None, item=None, doc="", path=False, pattern=None,
+                 rule=""):
         self.kind = kind
         self.default = default
         self.lo, self.hi, self.lo_open, self.hi_open = lo, hi, lo_open, hi_open
@@ -50,22 +121,22 @@ class Field:
         self.item = item
         self.doc = doc
         self.path = path
+        self.pattern = re.compile(pattern) if pattern is not None else None
+        self.rule = rule
 
     def range_text(self, name):
         """Human-readable allowed range of this field."""
         if self.choices is not None:
             return "allowed: " + ", ".join(repr(c) for c in self.choices)
-        parts = []
-        if self.lo is not None:
-            parts.append(f"{self.lo:g} {'<' if self.lo_open else '<='} ")
-        parts.append(name.rsplit(".", 1)[-1])
-        if self.hi is not None:
-            parts.append(f" {'<' if self.hi_open else '<='} {self.hi:g}")
-        if self.lo is None and self.hi is None:
+        if self.pattern is not None:
+            return f"allowed: {self.rule}"
+        meta = dict(lo=self.lo, hi=self.hi, lo_open=self.lo_open, hi_open=self.hi_open)
+        text = range_text(meta, short_name(name))
+        if not text:
             kind = self.item if self.kind is list else self.kind
             names = kind.__name__ if isinstance(kind, type) else "/".join(k.__name__ for k in kind)
             return f"expected {'a list of ' if self.kind is list else ''}{names}"
-        return "allowed " + "".join(parts)
+        return f"allowed {text}"
 
     def _check_scalar(self, value, kind, name, where):
         if kind is float and isinstance(value, int) and not isinstance(value, bool):
@@ -78,19 +149,14 @@ class Field:
         if not ok:
             raise UserInputError(f"{where}{name} = {value!r} has the wrong type; "
                                  f"{self.range_text(name)}")
-        if isinstance(value, float) and not math.isfinite(value):
-            raise UserInputError(
-                f"{where}{name} = {value!r} is not finite; {self.range_text(name)}"
-            )
         if self.choices is not None and value not in self.choices:
             raise UserInputError(f"{where}{name} = {value!r} is not allowed; "
                                  f"{self.range_text(name)}")
+        if self.pattern is not None and not self.pattern.fullmatch(value):
+            raise UserInputError(f"{where}{name} = {value!r} is not allowed; "
+                                 f"{self.range_text(name)}")
         if isinstance(value, (int, float)) and not isinstance(value, bool):
-            lo_bad = self.lo is not None and (value <= self.lo if self.lo_open else value < self.lo)
-            hi_bad = self.hi is not None and (value >= self.hi if self.hi_open else value > self.hi)
-            if lo_bad or hi_bad:
-                raise UserInputError(f"{where}{name} = {value!r} is out of range; "
-                                     f"{self.range_text(name)}")
+            check_number(value, name, where, self.lo, self.hi, self.lo_open, self.hi_open)
         return value
 
     def validate(self, value, name, where=""):
@@ -105,6 +171,33 @@ class Field:
             return [self._check_scalar(v, self.item, f"{name}[{i}]", where)
                     for i, v in enumerate(value)]
         return self._check_scalar(value, self.kind, name, where)
+
+
+#: What a case name may be: it names the output folder ``reports/<case name>/``, so it is a
+#: single, portable folder name (no separator, no ``..``, not absolute, not hidden).
+CASE_NAME_PATTERN = r"[A-Za-z0-9][A-Za-z0-9._-]{0,99}"
+CASE_NAME_RULE = ("1 to 100 characters: ASCII letters, digits, '.', '_' and '-', starting "
+                  "with a letter or digit (a folder name)")
+
+
+def case_section(name_default=REQUIRED):
+    """Schema of the ``[case]`` table of a case file (mission or sizing).
+
+    Parameters
+    ----------
+    name_default : str or REQUIRED
+        Default of ``case.name`` (a mission case must give it).
+
+    Returns
+    -------
+    dict
+        ``{"name": Field, "description": Field}``.
+    """
+    return {
+        "name": Field(str, name_default, pattern=CASE_NAME_PATTERN, rule=CASE_NAME_RULE,
+                      doc="case name, used for the output folder"),
+        "description": Field(str, "", doc="free text"),
+    }
 
 
 def validate(schema, data, prefix="", where="", allow_extra=False):
@@ -149,15 +242,38 @@ def validate(schema, data, prefix="", where="", allow_extra=False):
 def read_toml(path):
     """Parse a TOML case file; any problem becomes a one-line :class:`UserInputError`."""
     path = Path(path)
-    if not path.is_file():
-        raise UserInputError(f"case file '{path}' does not exist")
+    check_readable(path, "case file")
     try:
         with open(path, "rb") as fh:
             return tomllib.load(fh)
     except tomllib.TOMLDecodeError as exc:
-        raise UserInputError(f"{path}: malformed TOML: {exc}") from None
+        raise UserInputError(f"{path}: malformed TOML: {one_line(exc)}") from None
     except UnicodeDecodeError as exc:
-        raise UserInputError(f"{path}: not a UTF-8 text file ({exc.reason})") from None
+        raise UserInputError(f"{path}: is not UTF-8 text ({unicode_error_text(exc)})") from None
+    except OSError as exc:
+        raise UserInputError(f"{path}: cannot be read ({one_line(exc.strerror or exc)})") \
+            from None
+
+
+def one_line(text):
+    """``text`` (an exception's message) on one line: whitespace runs become one space."""
+    return " ".join(str(text).split())
+
+
+def unicode_error_text(exc):
+    """Where a file stops being UTF-8: ``byte 0xff at offset 12: invalid start byte``."""
+    bad = exc.object[exc.start:exc.start + 1]
+    return f"byte 0x{bad.hex()} at offset {exc.start}: {exc.reason}"
+
+
+def check_readable(path, what):
+    """Raise a one-line :class:`UserInputError` unless ``path`` is a file (``what``: what it
+    should be, e.g. ``"case file"`` or ``"data file"``)."""
+    path = Path(path)
+    if path.is_dir():
+        raise UserInputError(f"{what} '{path}' is a folder, not a file")
+    if not path.is_file():
+        raise UserInputError(f"{what} '{path}' does not exist")
 
 
 #: Key of a case file naming the case file it builds on.
@@ -218,6 +334,8 @@ def resolve_path(value, base_dir, field, where=""):
     p = Path(value)
     if not p.is_absolute():
         p = Path(base_dir) / p
+    if p.is_dir():
+        raise UserInputError(f"{where}{field} = '{value}' names a folder; expected a file")
     if not p.is_file():
         raise UserInputError(f"{where}{field} = '{value}' names a file that does not exist")
     return p

@@ -27,6 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
+from t2t_mdao.config.casefile import check_number
+from t2t_mdao.config.data import data_path, read_csv
+from t2t_mdao.errors import UserInputError
+
 MACH_GRID = np.array([0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85,
                       0.9, 0.95])
 CL_GRID = np.round(np.arange(-0.2, 1.41, 0.1), 10)
@@ -70,28 +74,61 @@ def write_polar_csv(path, params=None):
                 w.writerow([f"{m:.4f}", f"{c:.4f}", f"{cd[i, j]:.8f}"])
 
 
+#: Physical range of each column of a polar table, as keyword arguments of a range check.
+#: ``CD``: a drag coefficient is positive, and no aircraft reaches 2 (a flat plate normal to
+#: the flow, the bluffest shape, has C_D ~ 1.2-2; a complete aircraft's polar runs
+#: 0.005-0.3): a larger value is a mistake of units (drag counts) or of column. ``mach``:
+#: subsonic to hypersonic; ``CL``: beyond any wing with high-lift devices (|C_L| < 4).
+POLAR_RANGES = {"mach": dict(lo=0.0, hi=5.0), "CL": dict(lo=-5.0, hi=5.0),
+                "CD": dict(lo=0.0, hi=2.0, lo_open=True)}
+#: Fewest grid values along each axis: the polar is interpolated with OpenMDAO's Akima
+#: method (components/vehicle/air_vehicle.py), which needs four points per dimension.
+POLAR_MIN_POINTS = 4
+
+
 def read_polar_csv(path):
     """Read a long-form ``mach, CL, CD`` table into ``{'mach', 'cl', 'cd'}`` grid arrays.
 
-    Raises ValueError if the points do not form a full rectangular grid.
+    Every cell a finite number inside :data:`POLAR_RANGES`, the points a full rectangular
+    grid of at least :data:`POLAR_MIN_POINTS` values per axis; anything else is a one-line
+    :class:`~t2t_mdao.errors.UserInputError` naming the file, the row and the column.
     """
-    with open(path, newline="") as fh:
-        rows = [(float(r["mach"]), float(r["CL"]), float(r["CD"])) for r in csv.DictReader(fh)]
-    mach = np.unique([r[0] for r in rows])
-    cl = np.unique([r[1] for r in rows])
-    if len(rows) != mach.size * cl.size:
-        raise ValueError(f"{path}: the (mach, CL) points do not form a full grid")
+    points = {}
+    for k, r in enumerate(read_csv(path, required=tuple(POLAR_RANGES)), start=1):
+        m, c, d = (check_number(r[col], f"row {k} {col}", f"{path}: ", **rng)
+                   for col, rng in POLAR_RANGES.items())
+        if (m, c) in points:
+            raise UserInputError(f"{path}: row {k} repeats the point mach = {m:g}, CL = {c:g}")
+        points[m, c] = d
+    mach = np.unique([m for m, _ in points])
+    cl = np.unique([c for _, c in points])
+    for col, grid in (("mach", mach), ("CL", cl)):
+        if grid.size < POLAR_MIN_POINTS:
+            raise UserInputError(f"{path}: column {col} has {grid.size} distinct values; "
+                                 f"allowed: at least {POLAR_MIN_POINTS} (the interpolation "
+                                 f"needs {POLAR_MIN_POINTS} per axis)")
     cd = np.full((mach.size, cl.size), np.nan)
-    for m, c, d in rows:
+    for (m, c), d in points.items():
         cd[np.searchsorted(mach, m), np.searchsorted(cl, c)] = d
     if np.isnan(cd).any():
-        raise ValueError(f"{path}: the (mach, CL) points do not form a full grid")
+        i, j = np.argwhere(np.isnan(cd))[0]
+        raise UserInputError(f"{path}: the (mach, CL) points do not form a full grid: "
+                             f"mach = {mach[i]:g}, CL = {cl[j]:g} is missing")
     return {"mach": mach, "cl": cl, "cd": cd}
 
 
-if __name__ == "__main__":
-    from t2t_mdao.config.data import data_path
+def check_polar_covers(polar, mach_lo, mach_hi, path):
+    """Raise a one-line :class:`~t2t_mdao.errors.UserInputError` unless the polar's Mach grid
+    covers ``mach_lo``..``mach_hi`` (the aerodynamic Mach numbers the mission flies: the
+    interpolation would extrapolate outside)."""
+    lo, hi = float(polar["mach"][0]), float(polar["mach"][-1])
+    if lo > mach_lo or hi < mach_hi:
+        raise UserInputError(f"{path}: column mach covers {lo:g} to {hi:g}; the mission flies "
+                             f"Mach {mach_lo:g} to {mach_hi:g}; allowed: a grid from at most "
+                             f"{mach_lo:g} to at least {mach_hi:g}")
 
+
+if __name__ == "__main__":
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else data_path("drag_polar.csv")
     write_polar_csv(out)
     print(f"wrote {out}")

@@ -5,25 +5,31 @@ validated before anything is built or written; a problem is a one-line
 :class:`~t2t_mdao.errors.UserInputError` naming the field and the allowed range.
 """
 
-import csv
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
+from t2t_mdao.components.propulsion.turbofan import TurbofanParameters
+from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.config.casefile import (
-    REQUIRED,
     Field,
+    case_section,
+    check_number,
     read_toml,
     resolve_includes,
     resolve_path,
     validate,
 )
+from t2t_mdao.config.data import cases_dir, read_csv, read_hx_sizes, read_jp8_surrogate
+from t2t_mdao.config.drag_polar import check_polar_covers, read_polar_csv
 from t2t_mdao.config.optimize_case import OPTIMIZE_SCHEMA
+from t2t_mdao.config.sizing_case import load_sizing_case
 from t2t_mdao.errors import UserInputError
 
 FT = 0.3048  # m per ft
+
+#: The exchanger models a mission flies (``hx.model``, ``thermal.models``): the transient
+#: offset-strip-fin core, or the original's lumped model.
+HX_MODELS = ("transient_osf", "original_lumped")
 
 #: Case-file schema of the ``[thermal]`` section.
 THERMAL_SCHEMA = {
@@ -48,7 +54,9 @@ THERMAL_SCHEMA = {
                          doc="film-coefficient correlation of the transient exchangers"),
     "pumping_efficiency": Field(float, 0.7, lo=0.1, hi=1.0,
                                 doc="fans and pumps that push the streams through the exchangers"),
-    "models": Field(dict, {}, doc="per-HX model overrides, e.g. { \"4\" = \"original_lumped\" }"),
+    "models": Field(dict, {}, doc="per-HX model overrides: keys the ids of the sizing case's "
+                                  "design points, values the models hx.model allows, e.g. "
+                                  "{ \"4\" = \"original_lumped\" }"),
     "bleed_T_max_K": Field(float, 450.0, lo=300.0, hi=900.0,
                            doc="precooler outlet limit of the HPC bleed"),
     "bleed_P_max_Pa": Field(float, 3.5e5, lo=1.5e5, hi=3.0e6,
@@ -61,10 +69,7 @@ THERMAL_SCHEMA = {
 
 #: Schema of a mission case (sections and fields; every default is documented here once).
 MISSION_SCHEMA = {
-    "case": {
-        "name": Field(str, REQUIRED, doc="case name, used for the output folder"),
-        "description": Field(str, "", doc="free text"),
-    },
+    "case": case_section(),
     "mission": {
         "profile": Field(str, "data/mission_profile.csv", path=True,
                          doc="segment table (docs/model.md §3.1)"),
@@ -110,7 +115,7 @@ MISSION_SCHEMA = {
         "parameters": Field(dict, {}, doc="overrides of the turbofan's cycle parameters"),
     },
     "hx": {
-        "model": Field(str, "transient_osf", choices=("transient_osf", "original_lumped"),
+        "model": Field(str, "transient_osf", choices=HX_MODELS,
                        doc="heat-exchanger model flown in the mission"),
         "sizes": Field(str, "data/hx_sizes_global.json", path=True,
                        doc="hx_sizing.json of `t2t size-hx` giving each exchanger's design"),
@@ -189,54 +194,46 @@ class MissionCase:
         return sum(s.duration for s in self.segments)
 
 
-def _num(raw, where):
-    try:
-        val = float(raw)
-    except (TypeError, ValueError):
-        raise UserInputError(f"{where} = {raw!r} is not a number") from None
-    if not math.isfinite(val):
-        raise UserInputError(f"{where} = {raw!r} is not finite")
-    return val
-
-
-def _check(val, lo, hi, where):
-    if not lo <= val <= hi:
-        raise UserInputError(f"{where} = {val:g} is out of range; allowed {lo:g} <= "
-                             f"{where.rsplit(' ', 1)[-1]} <= {hi:g}")
-    return val
+#: Physical range of each kind of profile cell: segment durations up to a day, the Mach
+#: numbers of this (subsonic) vehicle model, altitudes from below sea level (Dead Sea
+#: airfields) to the ceiling of the standard atmosphere used (dymos' 1976 tables).
+PROFILE_RANGES = {"duration_s": (0.0, 86400.0), "mach": (0.0, 0.95),
+                  "alt_ft": (-1000.0, 60000.0)}
+#: Physical range of the duty-cycle signals by units: powers 0-100 MW, temperatures of
+#: coolants and hydraulics 150-600 K.
+DUTY_RANGES = {"W": (0.0, 1.0e8), "K": (150.0, 600.0)}
 
 
 def read_profile(path):
-    """Read and check a mission profile table; returns a list of :class:`Segment`."""
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows:
-        raise UserInputError(f"{path}: the profile has no segments")
-    missing = [c for c in PROFILE_COLUMNS if c not in rows[0]]
-    if missing:
-        raise UserInputError(f"{path}: column {missing[0]} is missing; required: "
-                             f"{', '.join(PROFILE_COLUMNS)}")
+    """Read and check a mission profile table; returns a list of :class:`Segment`.
+
+    Every cell a finite number inside :data:`PROFILE_RANGES`, the segments numbered 1, 2, ...
+    and continuous in Mach and altitude.
+    """
+    rows = read_csv(path, required=PROFILE_COLUMNS)
     segments, t = [], 0.0
     for k, r in enumerate(rows, start=1):
-        w = f"{path}: segment {r['segment']}"
-        if str(r["segment"]).strip() != str(k):
+        w = f"{path}: segment {r['segment']} "
+        if r["segment"] != str(k):
             raise UserInputError(f"{path}: segments must be numbered 1, 2, ... in order; "
                                  f"row {k} has segment = {r['segment']!r}")
-        dur = _num(r["duration_s"], f"{w} duration_s")
+        dur = check_number(r["duration_s"], "duration_s", w)
         if dur <= 0:
-            raise UserInputError(f"{w} duration_s = {dur:g} is out of range; "
+            raise UserInputError(f"{w}duration_s = {dur:g} is out of range; "
                                  "allowed duration_s > 0")
-        mach = tuple(_check(_num(r[f"mach_{e}"], f"{w} mach_{e}"), 0.0, 0.95, f"{w} mach_{e}")
+        dur = check_number(r["duration_s"], "duration_s", w, *PROFILE_RANGES["duration_s"],
+                           lo_open=True)
+        mach = tuple(check_number(r[f"mach_{e}"], f"mach_{e}", w, *PROFILE_RANGES["mach"])
                      for e in ("start", "end"))
-        alt = tuple(_check(_num(r[f"alt_{e}_ft"], f"{w} alt_{e}_ft"), -1000.0, 60000.0,
-                           f"{w} alt_{e}_ft") for e in ("start", "end"))
+        alt = tuple(check_number(r[f"alt_{e}_ft"], f"alt_{e}_ft", w, *PROFILE_RANGES["alt_ft"])
+                    for e in ("start", "end"))
         if segments:
             prev = segments[-1]
             if abs(prev.mach[1] - mach[0]) > 1e-9 or abs(prev.alt_m[1] / FT - alt[0]) > 1e-6:
-                raise UserInputError(f"{w} starts at Mach {mach[0]:g}, {alt[0]:g} ft but segment "
+                raise UserInputError(f"{w}starts at Mach {mach[0]:g}, {alt[0]:g} ft but segment "
                                      f"{prev.index} ends at Mach {prev.mach[1]:g}, "
                                      f"{prev.alt_m[1] / FT:g} ft; segments must be continuous")
-        segments.append(Segment(index=k, description=str(r["description"]).strip(), t_start=t,
+        segments.append(Segment(index=k, description=r["description"], t_start=t,
                                 duration=dur, mach=mach, alt_m=(alt[0] * FT, alt[1] * FT)))
         t += dur
     return segments
@@ -244,20 +241,22 @@ def read_profile(path):
 
 #: Units of the duty-cycle signals, by column-name suffix.
 _DUTY_UNITS = {"_W": "W", "_K": "K"}
+#: Columns of a duty-cycle table besides its signals.
+DUTY_COLUMNS = ("segment", "time_s")
 
 
 def read_duty(path, segments):
     """Read a duty-cycle table keyed by segment end; attach (start, end) values to segments.
 
-    Returns ``{signal: units}``.
+    Every signal cell a finite number inside :data:`DUTY_RANGES` (by the units its column's
+    suffix gives). Returns ``{signal: units}``.
     """
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+    rows = read_csv(path, required=DUTY_COLUMNS)
     n = len(segments)
     if len(rows) != n + 1:
         raise UserInputError(f"{path}: needs {n + 1} rows (segment 0 = mission start, then "
                              f"1..{n}); it has {len(rows)}")
-    signals = [c for c in rows[0] if c not in ("segment", "time_s")]
+    signals = [c for c in rows[0] if c not in DUTY_COLUMNS]
     units = {}
     for sig in signals:
         unit = next((u for suf, u in _DUTY_UNITS.items() if sig.endswith(suf)), None)
@@ -268,18 +267,15 @@ def read_duty(path, segments):
     t_ends = [0.0] + [s.t_start + s.duration for s in segments]
     values = []
     for k, r in enumerate(rows):
-        if str(r.get("segment", "")).strip() != str(k):
+        w = f"{path}: segment {k} "
+        if r["segment"] != str(k):
             raise UserInputError(f"{path}: row {k + 1} must have segment = {k}")
-        t = _num(r.get("time_s"), f"{path}: segment {k} time_s")
+        t = check_number(r["time_s"], "time_s", w)
         if abs(t - t_ends[k]) > 1e-6:
-            raise UserInputError(f"{path}: segment {k} time_s = {t:g} does not match the profile; "
+            raise UserInputError(f"{w}time_s = {t:g} does not match the profile; "
                                  f"allowed time_s = {t_ends[k]:g}")
-        row = {}
-        for sig in signals:
-            v = _num(r[sig], f"{path}: segment {k} {sig}")
-            lo, hi = (0.0, 1e8) if units[sig] == "W" else (150.0, 600.0)
-            row[sig] = _check(v, lo, hi, f"{path}: segment {k} {sig}")
-        values.append(row)
+        values.append({sig: check_number(r[sig], sig, w, *DUTY_RANGES[units[sig]])
+                       for sig in signals})
     for seg in segments:
         for sig in signals:
             seg.duty[sig] = (values[seg.index - 1][sig], values[seg.index][sig])
@@ -295,8 +291,66 @@ def read_case_file(path):
                             chain=(path.resolve(),))
 
 
+def _check_polar(data, base, where, segments):
+    """The drag polar of ``vehicle.drag_polar``, read and checked, its Mach grid covering the
+    aerodynamic Mach numbers of the flown segments (floored at ``vehicle.mach_floor``)."""
+    path = resolve_path(data["vehicle"]["drag_polar"], base, "vehicle.drag_polar", where)
+    machs = [m for seg in segments for m in seg.mach]
+    try:
+        polar = read_polar_csv(path)
+        check_polar_covers(polar, max(min(machs), data["vehicle"]["mach_floor"]), max(machs),
+                           path)
+    except UserInputError as exc:
+        raise UserInputError(f"{where}vehicle.drag_polar: {exc}") from None
+    return polar
+
+
+def _check_parameters(data, where):
+    """``engine.parameters`` and ``thermal.parameters`` built as the model builds them, every
+    override checked against its declared range, and the APTMS's engines those of the case."""
+    try:
+        TurbofanParameters.from_mapping(data["engine"]["parameters"], where="engine.parameters")
+        thermal = ThermalParameters.from_dict(data["thermal"]["parameters"],
+                                              where="thermal.parameters")
+    except ValueError as exc:
+        raise UserInputError(f"{where}{exc}") from None
+    n_eng = data["engine"]["n_engines"]
+    if data["thermal"]["enabled"] and thermal.aptms.n_engines != n_eng:
+        raise UserInputError(f"{where}thermal.parameters.aptms.n_engines = "
+                             f"{thermal.aptms.n_engines} must equal engine.n_engines = {n_eng}")
+
+
+def _check_exchangers(data, base, where):
+    """The sizing case (``hx.sizing_case``), the designs (``hx.sizes``) of its exchangers and
+    the per-HX models (``thermal.models``: ids of its design points, models ``hx.model``
+    allows), all read and checked as the mission's pre-mission sizing reads them."""
+    h = data["hx"]
+    sizing_path = resolve_path(h["sizing_case"], base, "hx.sizing_case", where)
+    try:
+        points, _, _ = load_sizing_case(sizing_path)
+    except UserInputError as exc:
+        raise UserInputError(f"{where}hx.sizing_case: {exc}") from None
+    sizes_path = resolve_path(h["sizes"], base, "hx.sizes", where)
+    try:
+        read_hx_sizes(sizes_path, method=h["sizing_method"], ids=list(points))
+    except UserInputError as exc:
+        raise UserInputError(f"{where}{exc}") from None
+    for hx_id, model in data["thermal"]["models"].items():
+        if hx_id not in points:
+            raise UserInputError(f"{where}thermal.models.{hx_id} names no HX; allowed ids: "
+                                 f"{', '.join(points)}")
+        if model not in HX_MODELS:
+            raise UserInputError(f"{where}thermal.models.{hx_id} = {model!r} is not allowed; "
+                                 f"allowed: {', '.join(HX_MODELS)}")
+
+
 def load_mission_case(case):
     """Load and validate a mission case from a TOML path or a dict.
+
+    Everything the case names is read and checked here, before anything is built or
+    written: the schema's fields (and an ``[optimize]`` section's), the profile and duty
+    tables, the drag polar (covering the flown Mach numbers), the fuel surrogate, the engine
+    and thermal parameters, the sizing case and the exchangers' designs.
 
     Parameters
     ----------
@@ -308,10 +362,12 @@ def load_mission_case(case):
     Returns
     -------
     MissionCase
-    """
-    from t2t_mdao.config.data import cases_dir
-    from t2t_mdao.config.drag_polar import read_polar_csv
 
+    Raises
+    ------
+    UserInputError
+        One line naming the file, the field and the allowed range.
+    """
     if isinstance(case, dict):
         raw, base, where, path = case, cases_dir(), "case: ", None
     else:
@@ -323,32 +379,33 @@ def load_mission_case(case):
         if key not in MISSION_SCHEMA and key not in EXTRA_SECTIONS:
             raise UserInputError(f"{where}{key} is not a known section; allowed: "
                                  f"{', '.join(list(MISSION_SCHEMA) + list(EXTRA_SECTIONS))}")
+    for key, schema in EXTRA_SECTIONS.items():  # checked again with the study's overrides
+        validate(schema, raw.get(key, {}), prefix=f"{key}.", where=where)
     m = data["mission"]
     segments = read_profile(resolve_path(m["profile"], base, "mission.profile", where))
     units = {}
     for key in ("reps_duty", "hpeas_duty"):
-        units.update(read_duty(resolve_path(m[key], base, f"mission.{key}", where), segments))
+        duty = read_duty(resolve_path(m[key], base, f"mission.{key}", where), segments)
+        twice = sorted(set(duty) & set(units))
+        if twice:
+            raise UserInputError(f"{where}mission.{key}: column {twice[0]} is also in "
+                                 f"mission.reps_duty; allowed: each signal in one table")
+        units.update(duty)
     if m["segments"] > len(segments):
         raise UserInputError(f"{where}mission.segments = {m['segments']} exceeds the profile's "
                              f"{len(segments)} segments; allowed 0..{len(segments)}")
     if m["segments"]:
         segments = segments[:m["segments"]]
-    polar_path = resolve_path(data["vehicle"]["drag_polar"], base, "vehicle.drag_polar", where)
-    try:
-        polar = read_polar_csv(polar_path)
-    except (ValueError, KeyError) as exc:
-        raise UserInputError(f"{where}vehicle.drag_polar: {exc}") from None
-    if np.any(polar["cd"] <= 0):
-        raise UserInputError(f"{polar_path}: CD must be > 0 everywhere")
+    polar = _check_polar(data, base, where, segments)
     surrogate = None
     if m["fuel_exergy"] == "surrogate":
-        from t2t_mdao.config.data import read_jp8_surrogate
-
         sur_path = resolve_path(m["fuel_surrogate"], base, "mission.fuel_surrogate", where)
         try:
             surrogate = read_jp8_surrogate(sur_path, sur_path.parent / "jp8_surrogate_thermo.csv")
-        except (ValueError, KeyError, OSError) as exc:
+        except UserInputError as exc:
             raise UserInputError(f"{where}mission.fuel_surrogate: {exc}") from None
+    _check_parameters(data, where)
+    _check_exchangers(data, base, where)
     return MissionCase(name=data["case"]["name"], data=data, segments=segments, polar=polar,
                        duty_units=units, path=path, fuel_surrogate=surrogate)
 

@@ -5,7 +5,9 @@ checks that need the case: bounds in order, a thermal case); here so that the co
 layer, which documents every case field (``docs/case-reference.md``), knows them.
 """
 
+from t2t_mdao.components.hx.geometry import DESIGN_RANGES
 from t2t_mdao.config.casefile import Field
+from t2t_mdao.config.data import DP_MAX_PA
 
 OBJECTIVES = ("fuel", "exergy")
 #: Default bounds of each objective (docs/model.md §10.2): fin channel width s (mm), core
@@ -26,12 +28,14 @@ OPTIMIZE_SCHEMA = {
     "maxiter": Field(int, 50, lo=1, hi=1000, doc="optimizer iterations"),
     "tol": Field(float, 1e-6, lo=1e-12, hi=1e-2,
                  doc="optimizer tolerance on the scaled objective (1e4 kg of fuel, 500 GJ)"),
-    "s_bounds_mm": Field(list, [], item=float,
+    "s_bounds_mm": Field(list, [], item=float, lo=DESIGN_RANGES["s"][0], hi=DESIGN_RANGES["s"][1],
                          doc="[lower, upper] of every s, mm; [] = the objective's default"),
-    "L_bounds_m": Field(list, [], item=float,
+    "L_bounds_m": Field(list, [], item=float, lo=DESIGN_RANGES["L"][0], hi=DESIGN_RANGES["L"][1],
                         doc="[lower, upper] of every L, m; [] = the objective's default"),
-    "dP_min_Pa": Field(float, 1.0, lo=0.0, doc="lower bound of every pressure drop, Pa"),
-    "dP_max_Pa": Field(float, 3.0e4, lo=1.0, hi=1e6, doc="upper bound of every pressure drop, Pa"),
+    "dP_min_Pa": Field(float, 1.0, lo=0.0, hi=DP_MAX_PA,
+                       doc="lower bound of every pressure drop, Pa"),
+    "dP_max_Pa": Field(float, 3.0e4, lo=1.0, hi=DP_MAX_PA,
+                       doc="upper bound of every pressure drop, Pa"),
     "max_failures": Field(int, 10, lo=0, hi=1000,
                           doc="failed model evaluations the optimizer backs off from before it "
                               "stops"),

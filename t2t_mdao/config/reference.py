@@ -130,6 +130,8 @@ def field_row(name, spec, section=""):
     if spec.choices is not None:
         allowed = ", ".join(f'"{c}"' if isinstance(c, str) else _number(c)
                             for c in spec.choices)
+    elif spec.pattern is not None:
+        allowed = spec.rule
     else:
         allowed = _range(spec.lo, spec.hi, name, spec.lo_open, spec.hi_open)
     default = "**required**" if spec.default is REQUIRED else _value(spec.default)
@@ -268,8 +270,11 @@ SIZING_INTRO = """\
 ## Sizing cases
 
 `cases/hx_sizing.toml`: read by `t2t size-hx` and by every mission case (`hx.sizing_case`)
-(`t2t_mdao.config.sizing_case.load_sizing_case`, `SIZING_SCHEMA`). A `[case]` table (its
-`name`) is accepted and not checked. Data files are named relative to the case file.
+(`t2t_mdao.config.sizing_case.load_sizing_case`, `SIZING_SCHEMA`). A `[case]` table is
+accepted: its `name` (default `"hx_sizing"`) follows the rule of a mission case's `case.name`,
+its `description` is free text. Data files are named relative to the case file; every bound
+and start of the bounds table lies inside the physical range of its variable
+(`t2t_mdao.components.hx.geometry.DESIGN_RANGES`).
 """
 
 THERMAL_INTRO = """\

@@ -14,7 +14,7 @@ from t2t_mdao.components.constants import (
     MATERIALS,
 )
 from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS
-from t2t_mdao.config.casefile import Field, read_toml, resolve_path, validate
+from t2t_mdao.config.casefile import Field, case_section, read_toml, resolve_path, validate
 from t2t_mdao.config.data import cases_dir, read_bounds, read_design_points
 from t2t_mdao.errors import UserInputError
 
@@ -33,7 +33,8 @@ SIZING_SCHEMA = {
     "include_fluid_holdup": Field(bool, False, doc="count fluid hold-up in the mass"),
     "gas_pressure_Pa": Field(float, DEFAULT_DESIGN_PRESSURE, lo=1.0e3, hi=1.0e7,
                              doc="pressure of gas streams at the design points, Pa"),
-    "pressure_Pa": Field(dict, {}, doc="per-HX [P_cold, P_hot] overrides, Pa"),
+    "pressure_Pa": Field(dict, {}, doc="per-HX [P_cold, P_hot] overrides, Pa, each inside the "
+                                       "range of gas_pressure_Pa"),
     "local": {
         "maxiter": Field(int, 300, lo=1, hi=100000, doc="optimizer iteration limit"),
         "tol": Field(float, 1e-9, lo=0.0, hi=1e-2, lo_open=True, doc="optimizer tolerance"),
@@ -47,6 +48,10 @@ SIZING_SCHEMA = {
                            doc="Latin-hypercube criterion"),
     },
 }
+
+#: Schema of the ``[case]`` table of a sizing case (optional; its name is not used for an
+#: output folder by ``t2t size-hx``, but follows the same rule as a mission case's).
+SIZING_CASE_SCHEMA = case_section(name_default="hx_sizing")
 
 
 @dataclass
@@ -78,11 +83,22 @@ class SizingSettings:
 def load_sizing_case(case=None):
     """Read a sizing case (path, dict or None for the shipped default).
 
+    Everything is checked here: the ``[case]`` table (:data:`SIZING_CASE_SCHEMA`), the
+    ``[hx_sizing]`` fields, the pressure overrides (two finite pressures each, in the range
+    of ``gas_pressure_Pa``), the design-point and bounds tables
+    (:func:`~t2t_mdao.config.data.read_design_points`,
+    :func:`~t2t_mdao.config.data.read_bounds`).
+
     Returns
     -------
     points : dict of DesignPoint
     bounds : SizingBounds
     settings : SizingSettings
+
+    Raises
+    ------
+    UserInputError
+        One line naming the file, the field and the allowed range.
     """
     if case is None:
         case = cases_dir() / "hx_sizing.toml"
@@ -90,15 +106,16 @@ def load_sizing_case(case=None):
         data, base, where = case, Path.cwd(), "case: "
     else:
         data, base, where = read_toml(case), Path(case).parent, f"{case}: "
-    sec = validate(SIZING_SCHEMA, data.get("hx_sizing", {}), prefix="hx_sizing.", where=where)
     extra = set(data) - {"hx_sizing", "case"}
     if extra:
         raise UserInputError(f"{where}{sorted(extra)[0]} is not a known section; "
                              f"allowed: case, hx_sizing")
-    pressures = {}
-    for hx_id, val in sec["pressure_Pa"].items():
-        field = Field(list, length=2, item=float, lo=1.0e3, hi=1.0e7)
-        pressures[str(hx_id)] = field.validate(val, f"hx_sizing.pressure_Pa.{hx_id}", where)
+    validate(SIZING_CASE_SCHEMA, data.get("case", {}), prefix="case.", where=where)
+    sec = validate(SIZING_SCHEMA, data.get("hx_sizing", {}), prefix="hx_sizing.", where=where)
+    gas = SIZING_SCHEMA["gas_pressure_Pa"]
+    pressure = Field(list, length=2, item=float, lo=gas.lo, hi=gas.hi)  # gas_pressure_Pa's range
+    pressures = {str(hx_id): pressure.validate(val, f"hx_sizing.pressure_Pa.{hx_id}", where)
+                 for hx_id, val in sec["pressure_Pa"].items()}
     dp_path = resolve_path(sec["design_points"], base, "hx_sizing.design_points", where)
     b_path = resolve_path(sec["bounds"], base, "hx_sizing.bounds", where)
     points = read_design_points(dp_path, gas_pressure=sec["gas_pressure_Pa"], pressures=pressures)

@@ -33,6 +33,7 @@ from t2t_mdao.components.propulsion.thrust_split import ThrustSplit
 from t2t_mdao.components.vehicle.air_vehicle import AirVehicle
 from t2t_mdao.components.vehicle.fuel_consumption import FuelConsumption
 from t2t_mdao.components.vehicle.segment_profile import SegmentProfile
+from t2t_mdao.mission.domain import DomainLimit
 
 
 class SubsystemBuilder:
@@ -62,6 +63,11 @@ class SubsystemBuilder:
 
     def timeseries(self):
         """ODE outputs recorded in every phase's timeseries."""
+        return ()
+
+    def domain_limits(self):
+        """Bounds of the timeseries that every converged phase must respect: a sequence of
+        :class:`~t2t_mdao.mission.domain.DomainLimit` (:mod:`t2t_mdao.mission.domain`)."""
         return ()
 
 
@@ -245,6 +251,9 @@ class FuelAccounting(SubsystemBuilder):
 
     name = "fuel"
 
+    def __init__(self, case=None):
+        self.case = case
+
     def add_to_ode(self, ode, nn, segment):
         ode.add_subsystem("fuel", FuelConsumption(num_nodes=nn), promotes_inputs=["*"])
 
@@ -252,6 +261,13 @@ class FuelAccounting(SubsystemBuilder):
         return {name: {"rate_source": rate, "targets": [target] if target else [],
                        "shape": (1,), "units": units, "ref": ref, "defect_ref": ref}
                 for name, (rate, target, units, ref) in FUEL_STATES.items()}
+
+    def domain_limits(self):
+        m0 = (f" = {self.case.data['vehicle']['m_fuel_initial_kg']:g} kg"
+              if self.case is not None else "")
+        return (DomainLimit("m_fuel", "kg", lo=0.0, what="the fuel on board",
+                            remedy=f"the fuel runs out: vehicle.m_fuel_initial_kg{m0} is not "
+                                   f"enough for this mission"),)
 
 
 class ExergyBookkeeping(SubsystemBuilder):
@@ -295,4 +311,4 @@ def mission_builders(case, engine_builder=turbofan_builder, thermal=None):
                 ElectricalBuilder(case, thermal), PropulsionBuilder(case, engine_builder)]
     if thermal is not None:
         builders.append(thermal)
-    return builders + [FuelAccounting(), ExergyBookkeeping(case, thermal)]
+    return builders + [FuelAccounting(case), ExergyBookkeeping(case, thermal)]

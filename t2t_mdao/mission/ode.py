@@ -8,10 +8,13 @@ phase needs (vehicle data, the heat-exchanger masses and sizes) are trajectory p
 fed from a pre-mission group, which is where the heat-exchanger design variables live.
 """
 
+from functools import partial
+
 import dymos as dm
 import openmdao.api as om
 
 from t2t_mdao.mission.builders import mission_builders, turbofan_builder
+from t2t_mdao.mission.domain import check_phase
 from t2t_mdao.mission.solvers import ErrorBackoffLS, FullStep, PhaseNewton
 
 #: Every coupling between the ODE's subsystems, read top to bottom: ``(source, target, what
@@ -207,6 +210,7 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None
     states = {k: v for b in builders for k, v in b.states().items()}
     params = {k: v for b in builders for k, v in b.parameters().items()}
     series = tuple(n for b in builders for n in b.timeseries()) + tuple(timeseries)
+    limits = tuple(lim for b in builders for lim in b.domain_limits())
     traj = dm.Trajectory()
     names = []
     for seg in case.segments:
@@ -244,6 +248,8 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None
             newton.linesearch = ErrorBackoffLS(maxiter=12, retry_on_analysis_error=True,
                                                iprint=-1)
             newton.linesearch.log = log
+        if limits:
+            newton.after_solve = partial(check_phase, segment=seg, limits=limits)
         phase.nonlinear_solver = newton
         phase.linear_solver = om.DirectSolver()
         for name, info in params.items():

@@ -8,15 +8,11 @@ Each exchanger is an :class:`~t2t_mdao.components.hx.sizing.HXSizing` at its des
 its mass, pressure drops and geometry feed the mission as static trajectory parameters.
 """
 
-import json
-from pathlib import Path
-
-import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
 from t2t_mdao.components.hx.sizing import HXSizing
-from t2t_mdao.errors import UserInputError
+from t2t_mdao.config.data import read_hx_sizes as read_checked_hx_sizes
 
 #: Mission design variables of one exchanger, with units.
 HX_DESIGN_VARIABLES = {"s": "mm", "L": "m"}
@@ -25,35 +21,15 @@ FIXED_DIMENSIONS = tuple(d for d in FIN_DIMENSIONS if d != "s")
 
 
 def read_hx_sizes(path, method="global", ids=None):
-    """Read the per-HX designs from an ``hx_sizing.json``.
+    """Read the per-HX designs from an ``hx_sizing.json``, every value checked
+    (:func:`t2t_mdao.config.data.read_hx_sizes`, which the mission-case loader calls too).
 
     Returns
     -------
     dict
         ``{id: {"s": (2,), "h": (2,), "l": (2,), "t_f": (2,), "t": (2,), "L": float}}`` (mm, m).
     """
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise UserInputError(f"hx.sizes = '{path}' does not exist; create it with "
-                             f"`t2t size-hx --method {method}`") from None
-    except json.JSONDecodeError as exc:
-        raise UserInputError(f"{path}: not a valid hx_sizing.json ({exc.msg})") from None
-    out = {}
-    for hx_id in ids or data:
-        entry = data.get(hx_id)
-        if entry is None or method not in entry:
-            raise UserInputError(f"{path}: no '{method}' design for hx {hx_id}; allowed: the "
-                                 f"ids and methods written by `t2t size-hx`")
-        d = entry[method]["design"]
-        try:
-            out[hx_id] = {dim: np.array([d[f"{dim.replace('t_f', 'tf')}_{side}_mm"]
-                                         for side in ("cold", "hot")]) for dim in FIN_DIMENSIONS}
-            out[hx_id]["L"] = float(d["L_m"])
-        except KeyError as exc:
-            raise UserInputError(f"{path}: hx {hx_id} design lacks {exc.args[0]}") from None
-    return out
+    return read_checked_hx_sizes(path, method=method, ids=ids)
 
 
 class HXDesignBank(om.Group):

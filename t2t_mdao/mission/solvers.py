@@ -226,6 +226,9 @@ class PhaseNewton(om.NewtonSolver):
         self.resumed = 0
         #: the last solve ended at the round-off floor (see report_failure)
         self._floor_stop = False
+        #: called with the phase after every converged solve (not under complex step): the
+        #: check of its physical domain (t2t_mdao/mission/domain.py), which may raise
+        self.after_solve = None
 
     def _single_iteration(self):
         # om.NewtonSolver evaluates the model after every iteration. When the line search
@@ -319,9 +322,15 @@ class PhaseNewton(om.NewtonSolver):
             iterations += self._iter_count
             converged = True
         finally:
-            if self.log is not None:
-                system = self._system()
-                self.log.add(system.pathname.rsplit(".", 1)[-1],
-                             iterations + (0 if converged else self._iter_count),
-                             float(system._residuals.get_norm()), time.perf_counter() - t0,
-                             converged)
+            self._log_solve(iterations, converged, t0)
+        if self.after_solve is not None and not self._system().under_complex_step:
+            self.after_solve(self._system())
+
+    def _log_solve(self, iterations, converged, t0):
+        """Tell the log of a solve that ended (converged or not)."""
+        if self.log is not None:
+            system = self._system()
+            self.log.add(system.pathname.rsplit(".", 1)[-1],
+                         iterations + (0 if converged else self._iter_count),
+                         float(system._residuals.get_norm()), time.perf_counter() - t0,
+                         converged)

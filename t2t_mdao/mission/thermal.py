@@ -50,8 +50,8 @@ from t2t_mdao.components.thermal.ftms import (
 from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
 from t2t_mdao.components.variables import SHARED_VARIABLES
-from t2t_mdao.errors import UserInputError
 from t2t_mdao.mission.builders import SubsystemBuilder
+from t2t_mdao.mission.domain import DomainLimit
 
 HX_IDS = ("1", "2", "3", "4", "5", "6")
 APTMS_HX = ("1", "2", "3")
@@ -63,7 +63,6 @@ SUBSYSTEM_SOURCES = {
     "FTMS": FTMS_ENTROPY_SOURCES,
 }
 SUBSYSTEM_HX = {"APTMS": APTMS_HX, "FTMS": FTMS_HX}
-HX_MODELS = ("transient_osf", "original_lumped")
 #: How each exchanger's streams are driven (PumpingPower, components/thermal/systems_power.py):
 #: cooling air dumped overboard (fans make up what ram or fan pressure does not give), liquid loops
 #: pumped, the air cycle's bleed air driven by the HPC (its pressure drop is in the cycle).
@@ -87,30 +86,12 @@ class ThermalSystem(SubsystemBuilder):
         t = case.data["thermal"]
         self.case = case
         self.config = t
-        where = f"{case.path}: " if case.path is not None else "case: "
-        try:
-            self.params = ThermalParameters.from_dict(t["parameters"])
-        except ValueError as exc:
-            raise UserInputError(f"{where}thermal.parameters: {exc}") from None
-        n_eng = case.data["engine"]["n_engines"]
-        if self.params.aptms.n_engines != n_eng:
-            raise UserInputError(
-                f"{where}thermal.parameters.aptms.n_engines = "
-                f"{self.params.aptms.n_engines} must equal engine.n_engines = {n_eng}"
-            )
+        # the case's loader (load_mission_case) checked the parameters, their engine count
+        # and the models
+        self.params = ThermalParameters.from_dict(t["parameters"])
         self.fluids = {i: points[i].fluids for i in HX_IDS}
         default = case.data["hx"]["model"]
-        self.models = {}
-        for i in HX_IDS:
-            model = t["models"].get(i, default)
-            if model not in HX_MODELS:
-                raise UserInputError(f"{where}thermal.models.{i} = {model!r} is not allowed; "
-                                     f"allowed: {', '.join(HX_MODELS)}")
-            self.models[i] = model
-        unknown = set(t["models"]) - set(HX_IDS)
-        if unknown:
-            raise UserInputError(f"{where}thermal.models.{sorted(unknown)[0]} names no HX; "
-                                 f"allowed ids: {', '.join(HX_IDS)}")
+        self.models = {i: t["models"].get(i, default) for i in HX_IDS}
         self.ipp_share = t["ipp_electrical_share"]
         # the loads the IPP generator shares: the duty cycles, or every electrical load
         self.ipp_loads = DUTY_LOADS + (self.electrical_loads if t["ipp_loads"] == "all" else ())
@@ -123,7 +104,7 @@ class ThermalSystem(SubsystemBuilder):
     # ---- models --------------------------------------------------------------------------
     def _model(self, hx_id, nn):
         # the property fits extrapolate smoothly: inside the phases' Newton solves an iterate
-        # may step a few kelvin beyond their range; check_temperatures checks a converged
+        # may step a few kelvin beyond their range; domain_limits check a converged
         # mission against the ranges
         fl = self.fluids[hx_id]
         if self.models[hx_id] == "original_lumped":
@@ -143,7 +124,7 @@ class ThermalSystem(SubsystemBuilder):
             return model
         # loose bounds (SteadyExchanger's defaults) only keep iterates physical: bounds at the
         # property fits' range make the line search truncate Newton steps that cross it on the
-        # way to the solution (the fits extrapolate smoothly; check_temperatures checks it)
+        # way to the solution (the fits extrapolate smoothly; domain_limits check it)
         return SteadyExchanger(model=model, states=model.state_info(), num_nodes=nn)
 
     def _probe(self, hx_id):
@@ -195,19 +176,21 @@ class ThermalSystem(SubsystemBuilder):
             names += [f"hx{i}.Q", f"hx{i}.T_out", f"hx{i}.dP", f"hx{i}.Sgen", f"hx{i}.Xdot_des"]
         return names
 
-    def check_temperatures(self, prob, case):
-        """Raise AnalysisError if a converged exchanger temperature lies outside its fluid's
-        property range (they are not checked during the solves)."""
+    def domain_limits(self):
+        """Every exchanger's outlet temperatures inside their fluids' property fits (the
+        components do not check them during the solves: an iterate may step beyond)."""
         from t2t_mdao.components.properties.fluids import get_fluid
 
-        for seg in case.segments:
-            for i in HX_IDS:
-                T = prob.get_val(f"traj.{seg.name}.timeseries.hx{i}_T_out", units="K")
-                for x, name in enumerate(self.fluids[i]):
-                    get_fluid(name).check_range(
-                        T[:, x],
-                        what=f"HX {i} {('cold', 'hot')[x]} outlet temperature in {seg.name}",
-                    )
+        limits = []
+        for i in HX_IDS:
+            for x, name in enumerate(self.fluids[i]):
+                fluid = get_fluid(name)
+                limits.append(DomainLimit(
+                    f"hx{i}_T_out", "K", lo=fluid.T_min, hi=fluid.T_max, column=x,
+                    what=f"the HX {i} {('cold', 'hot')[x]}-side ({name}) outlet temperature",
+                    remedy=f"outside the {name} property fit; the exchanger design (hx.sizes) "
+                           f"or thermal.parameters drive it there"))
+        return limits
 
     def path_limits(self):
         """Limits usable as path constraints: ``{ODE output: (lower, upper, units)}``."""

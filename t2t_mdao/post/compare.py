@@ -6,11 +6,11 @@ subsystem and, per exchanger, the design variables, mass and pressure drops.
 """
 
 import html
-import json
 from pathlib import Path
 
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.output import atomic_write_json
+from t2t_mdao.output import RunFolder, atomic_write_json, read_json_object
+from t2t_mdao.post.reports import OPTIMIZATION_WHAT, load_summary
 
 #: Mission rows of the comparison: (label, summary key path, format).
 MISSION_ROWS = (
@@ -44,14 +44,13 @@ def _get(d, path):
 def load_run(run_dir):
     """A run folder's summary (with its ``optimization`` block when it has one)."""
     run_dir = Path(run_dir)
-    path = run_dir / "summary.json"
-    if not path.is_file():
-        raise UserInputError(f"compare: '{run_dir}' has no summary.json; allowed: folders "
-                             f"written by `t2t run` or `t2t optimize`")
-    summary = json.loads(path.read_text())
+    if not run_dir.is_dir():
+        raise UserInputError(f"compare: '{run_dir}' is not a folder; allowed: folders written "
+                             f"by `t2t run` or `t2t optimize`")
+    summary = load_summary(run_dir)
     opt = run_dir / "optimization.json"
     if opt.is_file():
-        summary["optimization"] = json.loads(opt.read_text())
+        summary["optimization"] = read_json_object(opt, OPTIMIZATION_WHAT)
     return summary
 
 
@@ -66,6 +65,7 @@ def compare_runs(run_dirs, out=None):
     """
     if len(run_dirs) < 1:
         raise UserInputError("compare: give at least one run folder")
+    folder = RunFolder(out, default="comparison", kind="compare") if out is not None else None
     runs = [load_run(d) for d in run_dirs]
     labels = [Path(d).resolve().name for d in run_dirs]
     table = {"runs": labels, "mission": {}, "hx": {}}
@@ -79,11 +79,10 @@ def compare_runs(run_dirs, out=None):
             if key.startswith("dP"):
                 vals = [None if v is None else v / 1e3 for v in vals]
             table["hx"][i][label] = vals
-    if out is not None:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        atomic_write_json(out / "comparison.json", table)
-        (out / "comparison.html").write_text(comparison_html(table))
+    if folder is not None:
+        with folder:
+            atomic_write_json(folder.path / "comparison.json", table)
+            (folder.path / "comparison.html").write_text(comparison_html(table))
     return table
 
 

@@ -5,13 +5,12 @@ Everything here reads the run's ``cases.sql`` (the problem case ``final``) and
 """
 
 import html
-import json
 from pathlib import Path
 
 import numpy as np
-import openmdao.api as om
 
 from t2t_mdao.errors import UserInputError
+from t2t_mdao.output import open_case_reader, read_json_object
 from t2t_mdao.post.figures import pyplot
 
 #: Mission plots: file stem -> (title, y label, [(timeseries name, units, label, scale[,
@@ -91,12 +90,49 @@ def timeseries(case, name, units=None, phases=None):
 def load_final_case(run_dir):
     """The ``final`` problem case of a run folder's ``cases.sql``."""
     path = Path(run_dir) / "cases.sql"
-    if not path.is_file():
-        raise UserInputError(f"{run_dir}: no cases.sql; allowed: a folder written by `t2t run`")
-    reader = om.CaseReader(str(path))
-    if "final" not in reader.list_cases("problem", out_stream=None):
+    what = "the cases.sql of a folder written by `t2t run` or `t2t optimize`"
+    reader = open_case_reader(path, what)
+    try:
+        names = reader.list_cases("problem", out_stream=None)
+    except Exception as exc:  # a database with other tables, cut short, ...
+        raise UserInputError(f"{path} is not a readable OpenMDAO recorder "
+                             f"({' '.join(str(exc).split())}); allowed: {what}") from None
+    if "final" not in names:
         raise UserInputError(f"{path}: no 'final' case; the run did not finish")
     return reader.get_case("final")
+
+
+#: Keys every run's ``summary.json`` has (``t2t report`` and ``t2t compare`` need them), and
+#: the type of their values.
+SUMMARY_KEYS = {"case": str, "fuel_total_kg": float, "fuel_engine_kg": float,
+                "fuel_ipp_kg": float}
+#: Tables a summary may hold: each a JSON object (``hx``: of objects, one per exchanger).
+SUMMARY_TABLES = ("hx", "max_K", "limits_K", "exergy_destroyed_GJ", "exergy_GJ", "solver",
+                  "timing_s")
+#: What a run folder's JSON files are, for messages.
+SUMMARY_WHAT = "a summary.json written by `t2t run` or `t2t optimize`"
+OPTIMIZATION_WHAT = "an optimization.json written by `t2t optimize`"
+
+
+def load_summary(run_dir):
+    """A run folder's ``summary.json``, checked: a JSON object with :data:`SUMMARY_KEYS` of
+    their types and :data:`SUMMARY_TABLES` objects (a one-line UserInputError otherwise)."""
+    path = Path(run_dir) / "summary.json"
+    summary = read_json_object(path, SUMMARY_WHAT, tuple(SUMMARY_KEYS))
+    for key, kind in SUMMARY_KEYS.items():
+        value = summary[key]
+        ok = (isinstance(value, (int, float)) and not isinstance(value, bool)
+              if kind is float else isinstance(value, kind))
+        if not ok:
+            raise UserInputError(f"{path}: {key} = {value!r} is not a {kind.__name__}; "
+                                 f"allowed: {SUMMARY_WHAT}")
+    for key in SUMMARY_TABLES:
+        table = summary.get(key, {})
+        if not isinstance(table, dict) or (key == "hx" and not all(
+                isinstance(v, dict) for v in table.values())):
+            raise UserInputError(f"{path}: {key} is not a JSON object of the expected form; "
+                                 f"allowed: {SUMMARY_WHAT}")
+    return summary
 
 
 def _finish(fig, ax, case, phases, out_dir, stem, title, ylabel, legend):
@@ -243,10 +279,7 @@ def rebuild_report(run_dir):
     if not run_dir.is_dir():
         raise UserInputError(f"report: '{run_dir}' is not a folder; allowed: a folder written by "
                              f"`t2t run` or `t2t optimize`")
-    summary_path = run_dir / "summary.json"
-    if not summary_path.is_file():
-        raise UserInputError(f"{run_dir}: no summary.json; allowed: a folder written by `t2t run`")
-    summary = json.loads(summary_path.read_text())
+    summary = load_summary(run_dir)
     case = load_final_case(run_dir)
     plots = []
     opt_path = run_dir / "optimization.json"
@@ -255,7 +288,10 @@ def rebuild_report(run_dir):
         from t2t_mdao.mission.problem import OBJECTIVE_OUTPUTS
         from t2t_mdao.post.convergence import plot_convergence
 
-        opt = json.loads(opt_path.read_text())
+        opt = read_json_object(opt_path, OPTIMIZATION_WHAT, ("objective", "constraints"))
+        if opt["objective"] not in OBJECTIVE_OUTPUTS or not isinstance(opt["constraints"], dict):
+            raise UserInputError(f"{opt_path}: objective or constraints malformed; allowed: "
+                                 f"{OPTIMIZATION_WHAT}")
         cons = {k: tuple(v) for k, v in opt["constraints"].items()}
         plots.append(plot_convergence(run_dir / "driver_cases.sql", opt["objective"],
                                       OBJECTIVE_OUTPUTS[opt["objective"]], cons, run_dir))

@@ -25,26 +25,13 @@ import openmdao.api as om
 
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
 from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, HXSizing
-from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.config.data import SIZING_VARIABLES, read_bounds
 from t2t_mdao.config.sizing_case import SizingSettings, load_sizing_case
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
+from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.studies.drivers import make_optimizer_driver
 
 METHODS = ("local", "global")
-
-def check_duty(dp, settings=None):
-    """Raise :class:`UserInputError` if the design duty of ``dp`` cannot be transferred."""
-    cp = np.array([get_fluid(f).cp(T)[0] for f, T in zip(dp.fluids, dp.T_in)])
-    C = dp.mdot * cp
-    q_max = C.min() * (dp.T_in[1] - dp.T_in[0])
-    eps = dp.Q / q_max
-    if not 0.0 < eps < 1.0:
-        raise UserInputError(
-            f"hx {dp.id}: Q_design_W = {dp.Q:g} is an impossible duty (effectiveness {eps:.4g}); "
-            f"allowed 0 < Q_design_W < {q_max:.6g} for these inlet temperatures and flows")
-    return eps
 
 
 def build_hx_sizing_problem(dp, settings=None, bounds=None, name=None):
@@ -340,36 +327,36 @@ def size_hx(hx="all", method="both", fin_efficiency=None, case=None, out=None, s
     if method not in METHODS + ("both",):
         raise UserInputError(f"--method {method!r} is not allowed; allowed: local, global, both")
     methods = METHODS if method == "both" else (method,)
-    ids = _select(points, hx)
-    for hx_id in ids:
-        check_duty(points[hx_id], settings)
-    out_dir = prepare_out_dir(out, default=f"hx_{hx}")
-    run_modes = FIN_EFFICIENCY_MODES if fin_efficiency == "both" else (fin_efficiency,)
-    if verbose:
-        print(TABLE_HEADER, flush=True)
-    primary = None
-    for mode in run_modes:
-        settings.fin_efficiency = mode
-        tag = f"_{mode}" if len(run_modes) > 1 else ""
-        results = {}
-        for hx_id in ids:
-            dp = points[hx_id]
-            entry = {"name": dp.name, "subsystem": dp.subsystem, "fluids": list(dp.fluids),
-                     "fin_efficiency": mode}
-            for m in methods:
-                runner = run_local if m == "local" else run_global
-                entry[m] = runner(dp, bounds, settings, out_dir / f"hx_{hx_id}_{m}{tag}.sql",
-                                  out_dir / f"n2_hx_{hx_id}_{m}{tag}.html")
-                if verbose:
-                    print(format_row(hx_id, m, entry[m]) + (f"  ({mode})" if tag else ""),
-                          flush=True)
-            results[hx_id] = entry
-        atomic_write_json(out_dir / f"hx_sizing_{mode}.json", results)
-        if primary is None:
-            primary = results
-    atomic_write_json(out_dir / "hx_sizing.json", primary)
-    from t2t_mdao.post.hx_sizing_report import write_sizing_report
-    write_sizing_report(out_dir)
+    ids = _select(points, hx)  # (the loader checked that every duty can be transferred)
+    folder = RunFolder(out, default=f"hx_{hx}", kind="size-hx")
+    with folder:
+        out_dir = folder.path
+        run_modes = FIN_EFFICIENCY_MODES if fin_efficiency == "both" else (fin_efficiency,)
+        if verbose:
+            print(TABLE_HEADER, flush=True)
+        primary = None
+        for mode in run_modes:
+            settings.fin_efficiency = mode
+            tag = f"_{mode}" if len(run_modes) > 1 else ""
+            results = {}
+            for hx_id in ids:
+                dp = points[hx_id]
+                entry = {"name": dp.name, "subsystem": dp.subsystem, "fluids": list(dp.fluids),
+                         "fin_efficiency": mode}
+                for m in methods:
+                    runner = run_local if m == "local" else run_global
+                    entry[m] = runner(dp, bounds, settings, out_dir / f"hx_{hx_id}_{m}{tag}.sql",
+                                      out_dir / f"n2_hx_{hx_id}_{m}{tag}.html")
+                    if verbose:
+                        print(format_row(hx_id, m, entry[m]) + (f"  ({mode})" if tag else ""),
+                              flush=True)
+                results[hx_id] = entry
+            atomic_write_json(out_dir / f"hx_sizing_{mode}.json", results)
+            if primary is None:
+                primary = results
+        atomic_write_json(out_dir / "hx_sizing.json", primary)
+        from t2t_mdao.post.hx_sizing_report import write_sizing_report
+        write_sizing_report(out_dir)
     return primary
 
 

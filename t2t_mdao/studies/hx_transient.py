@@ -39,7 +39,7 @@ from t2t_mdao.components.hx.transient import (
 from t2t_mdao.config.data import SIZING_VARIABLES
 from t2t_mdao.config.sizing_case import load_sizing_case
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.output import atomic_write_json, prepare_out_dir
+from t2t_mdao.output import RunFolder, atomic_write_json
 from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, run_global
 
 MODELS = ("transient_osf", "original_lumped")
@@ -391,7 +391,7 @@ def run_single_hx_study(hx_id="1", model="transient_osf", n_axial=DEFAULT_N_AXIA
     dp = points[hx_id]
     if geometry is None:
         _, _, geometry = global_sizing_geometry(hx_id, case)
-    out_dir = prepare_out_dir(out, default=f"hx_transient_{hx_id}")
+    folder = RunFolder(out, default=f"hx_transient_{hx_id}", kind="hx-transient")
     prob, info = build_single_hx_problem(dp, geometry, model=model, n_axial=n_axial,
                                          correlation=correlation, dynamic=dynamic,
                                          duration=duration, num_segments=num_segments)
@@ -430,14 +430,15 @@ def run_single_hx_study(hx_id="1", model="transient_osf", n_axial=DEFAULT_N_AXIA
     if model == "transient_osf":
         res["T_fluid"] = _ts(prob, "T_fluid", "K")
         res["T_wall"] = _ts(prob, "T_wall", "K")
-    if plots:
-        res["plots"] = _write_plots(res, out_dir)
-    summary = {k: v for k, v in res.items()
-               if k not in ("time", "T_out", "T_out_sim", "Q", "time_sim", "Q_sim", "T_in",
-                            "mdot", "Xdot_des_W", "T_fluid", "T_wall")}
-    summary["plots"] = [str(p) for p in res["plots"]]
-    atomic_write_json(out_dir / "hx_transient_study.json", summary)
-    res["out_dir"] = out_dir
+    with folder:
+        if plots:
+            res["plots"] = [folder.final / p.name for p in _write_plots(res, folder.path)]
+        summary = {k: v for k, v in res.items()
+                   if k not in ("time", "T_out", "T_out_sim", "Q", "time_sim", "Q_sim", "T_in",
+                                "mdot", "Xdot_des_W", "T_fluid", "T_wall")}
+        summary["plots"] = [p.name for p in res["plots"]]
+        atomic_write_json(folder.path / "hx_transient_study.json", summary)
+    res["out_dir"] = folder.final
     return res
 
 

@@ -41,7 +41,7 @@ from t2t_mdao.mission.problem import (
     initialize_mission,
 )
 from t2t_mdao.mission.thermal import HX_IDS
-from t2t_mdao.output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
+from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.convergence import max_violation, plot_convergence
 from t2t_mdao.studies.drivers import make_optimizer_driver, pyoptsparse_optimizer, scipy_result
 from t2t_mdao.studies.run import (
@@ -55,6 +55,9 @@ from t2t_mdao.studies.run import (
 #: Objective scaling (the optimizer sees ~1): the mission's order of magnitude.
 OBJECTIVE_REF = {"fuel": 1.0e4, "exergy": 500.0}
 
+#: The default folder of an optimization is ``reports/<case name><OPTIMIZED_SUFFIX>/``, so
+#: that ``t2t run`` and ``t2t optimize`` of the same case never replace each other's results.
+OPTIMIZED_SUFFIX = "_optimized"
 
 
 def optimize_settings(case, **overrides):
@@ -65,7 +68,10 @@ def optimize_settings(case, **overrides):
     """
     where = f"{case.path}: " if case.path is not None else "case: "
     raw = dict(case.data.get("optimize", {}))
-    raw.update({k: v for k, v in overrides.items() if v is not None})
+    given = {k: v for k, v in overrides.items() if v is not None}
+    for key, value in given.items():  # a command-line value is named as the user typed it
+        OPTIMIZE_SCHEMA[key].validate(value, f"--{key}")
+    raw.update(given)
     opt = validate(OPTIMIZE_SCHEMA, raw, prefix="optimize.", where=where)
     bounds = {}
     for var, field, units in (("s", "s_bounds_mm", "mm"), ("L", "L_bounds_m", "m")):
@@ -288,7 +294,10 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         A thermal mission case; its ``[optimize]`` section sets the defaults.
     objective : {'fuel', 'exergy'}, optional
     out : path-like, optional
-        Output folder (``reports/<case name>/`` by default).
+        Output folder (``reports/<case name>_optimized/`` by default, beside the plain
+        run's ``reports/<case name>/``). Replaced only when the optimization ends (converged
+        or not); a failure leaves it as it was and writes ``<out>.failed/``
+        (:class:`~t2t_mdao.output.RunFolder`).
     start : {'individual', 'center'}, optional
     maxiter : int, optional
     verbose : bool
@@ -303,100 +312,103 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
     if not isinstance(case, MissionCase):
         case = load_mission_case(case)
     opt = optimize_settings(case, objective=objective, start=start, maxiter=maxiter)
+    folder = RunFolder(out, default=f"{case.name}{OPTIMIZED_SUFFIX}", kind="optimize")
     prob = build_optimization_problem(case, opt)
     prob.driver = make_driver(opt)
     obj_name, obj_units, _ = OBJECTIVE_OUTPUTS[opt["objective"]]
     cons = constraint_bounds(prob, opt)
     progress = OptimizationProgress(prob, opt["objective"], cons,
                                     stream=sys.stdout if verbose else None)
-    out_dir = prepare_out_dir(out, default=case.name)
-    with ScratchFile(out_dir / "cases.sql") as scratch, \
-            ScratchFile(out_dir / "driver_cases.sql") as driver_sql, \
-            FloatingPointCounter() as fp:
-        add_problem_recorder(prob, scratch.path)
-        prob.driver.add_recorder(Recorder(str(driver_sql.path), record_viewer_data=False,
-                                          on_iteration=progress.evaluation,
-                                          on_derivatives=progress.gradient))
-        # the design, objective, constraints and gradients of every evaluation (the whole
-        # mission is in the problem recorder's final case)
-        for key in ("record_desvars", "record_objectives", "record_constraints",
-                    "record_derivatives"):
-            prob.driver.recording_options[key] = True
-        prob.driver.recording_options["includes"] = []
-        prob.setup(mode="rev")
-        prob.final_setup()
-        timer.lap("setup")
-        if opt["start"] == "center":
-            start_designs, resized = center_start(case, opt), []
-        else:
-            start_designs, resized = individual_start(case, opt)
-        _set_start(prob, start_designs)
-        initialize_mission(prob, case)
-        timer.lap("seeding")
-        prob.run_model()
-        timer.lap("solve")
-        start_solve = timer["solve"]
-        initial = float(prob.get_val(obj_name, units=obj_units)[0])
-        start_design = design_values(prob)
-        if verbose:
-            print(f"{case.name}: start {opt['start']}, {opt['objective']} = {initial:.6g} "
-                  f"{obj_units} ({timer.total():.1f} s); optimizing", flush=True)
-        message = ""
-        progress.start()
-        try:
-            # SciPy's driver prints its own verdict ("Optimization FAILED." ...), which the
-            # summary line gives as `message`: the progress lines go to the stream saved above
-            with contextlib.redirect_stdout(io.StringIO()):
-                prob.run_driver()
+    with folder:
+        out_dir = folder.path
+        with ScratchFile(out_dir / "cases.sql") as scratch, \
+                ScratchFile(out_dir / "driver_cases.sql") as driver_sql, \
+                FloatingPointCounter() as fp:
+            add_problem_recorder(prob, scratch.path)
+            prob.driver.add_recorder(Recorder(str(driver_sql.path), record_viewer_data=False,
+                                              on_iteration=progress.evaluation,
+                                              on_derivatives=progress.gradient))
+            # the design, objective, constraints and gradients of every evaluation (the whole
+            # mission is in the problem recorder's final case)
+            for key in ("record_desvars", "record_objectives", "record_constraints",
+                        "record_derivatives"):
+                prob.driver.recording_options[key] = True
+            prob.driver.recording_options["includes"] = []
+            prob.setup(mode="rev")
+            prob.final_setup()
+            timer.lap("setup")
+            if opt["start"] == "center":
+                start_designs, resized = center_start(case, opt), []
+            else:
+                start_designs, resized = individual_start(case, opt)
+            _set_start(prob, start_designs)
+            initialize_mission(prob, case)
+            timer.lap("seeding")
+            prob.run_model()
+            timer.lap("solve")
+            start_solve = timer["solve"]
+            initial = float(prob.get_val(obj_name, units=obj_units)[0])
+            start_design = design_values(prob)
+            if verbose:
+                print(f"{case.name}: start {opt['start']}, {opt['objective']} = {initial:.6g} "
+                      f"{obj_units} ({timer.total():.1f} s); optimizing", flush=True)
+            message = ""
+            progress.start()
+            try:
+                # SciPy's driver prints its own verdict ("Optimization FAILED." ...), which the
+                # summary line gives as `message`: the progress lines go to the stream saved above
+                with contextlib.redirect_stdout(io.StringIO()):
+                    prob.run_driver()
+                res = scipy_result(prob.driver)
+                message = str(getattr(res, "message", "")) if res is not None else ""
+            except om.AnalysisError as exc:
+                message = f"stopped: the model could not be evaluated ({exc})"
+                if hasattr(prob.driver, "restore_last_good"):
+                    prob.driver.restore_last_good()
+            timer.lap("solve")
+            timer.move(sum(g["seconds"] for g in progress.gradients), "solve", "derivatives")
+            message = solve_final_design(prob, message)
+            timer.lap("solve")
+            final = float(prob.get_val(obj_name, units=obj_units)[0])
+            violation = max_violation(_constraint_values(prob, cons), cons)
+            # model_evaluations: the missions the driver evaluated, as its recorder saw them
+            # (driver.result.model_evals also counts its run of the post-optimization components)
+            result = prob.driver.result
             res = scipy_result(prob.driver)
-            message = str(getattr(res, "message", "")) if res is not None else ""
-        except om.AnalysisError as exc:
-            message = f"stopped: the model could not be evaluated ({exc})"
-            if hasattr(prob.driver, "restore_last_good"):
-                prob.driver.restore_last_good()
-        timer.lap("solve")
-        timer.move(sum(g["seconds"] for g in progress.gradients), "solve", "derivatives")
-        message = solve_final_design(prob, message)
-        timer.lap("solve")
-        final = float(prob.get_val(obj_name, units=obj_units)[0])
-        violation = max_violation(_constraint_values(prob, cons), cons)
-        # model_evaluations: the missions the driver evaluated, as its recorder saw them
-        # (driver.result.model_evals also counts its run of the post-optimization components)
-        result = prob.driver.result
-        res = scipy_result(prob.driver)
-        iterations = int(getattr(res, "nit", result.iter_count)) if res is not None \
-            else int(result.iter_count)
-        success = bool(result.success) and violation <= 1e-6 and not message.startswith("stopped")
-        summary = finish_run(prob, case, out_dir, timer.total())
-    optimization = {
-        "objective": opt["objective"], "objective_units": obj_units,
-        "initial": initial, "final": final,
-        "improvement_percent": 100.0 * (initial - final) / initial,
-        "start": opt["start"], "start_design": start_design,
-        "start_resized_hx": resized, "design": design_values(prob),
-        "bounds": {"s_mm": list(opt["bounds"]["s"]), "L_m": list(opt["bounds"]["L"])},
-        "constraints": {name: list(b) for name, b in cons.items()},
-        "iterations": iterations, "model_evaluations": len(progress.evaluations),
-        "gradient_evaluations": int(result.deriv_evals),
-        "model_time_s": float(result.model_time), "gradient_time_s": float(result.deriv_time),
-        "start_solve_s": start_solve,
-        "failed_evaluations": int(getattr(prob.driver, "failed_evaluations", 0)),
-        "success": success, "message": message, "max_constraint_violation": violation,
-        "driver": type(prob.driver).__name__,
-        "optimizer": prob.driver.options["optimizer"],
-        "evaluations": progress.evaluations, "gradients": progress.gradients,
-        "floating_point_warnings": int(fp.count),
-    }
-    # written before the reports (a failing plot must not lose the result), and again with
-    # the reports' time in timing_s
-    optimization["wall_s"] = timer.total()
-    atomic_write_json(out_dir / "optimization.json", optimization)
-    plots = [plot_convergence(out_dir / "driver_cases.sql", opt["objective"],
-                              OBJECTIVE_OUTPUTS[opt["objective"]], cons, out_dir)]
-    write_run_files(out_dir, summary, extra_plots=plots, timing=timer)
-    optimization["timing_s"] = summary["timing_s"]
-    optimization["wall_s"] = timer.total()
-    atomic_write_json(out_dir / "optimization.json", optimization)
+            iterations = int(getattr(res, "nit", result.iter_count)) if res is not None \
+                else int(result.iter_count)
+            success = (bool(result.success) and violation <= 1e-6
+                       and not message.startswith("stopped"))
+            summary = finish_run(prob, case, out_dir, timer.total())
+        optimization = {
+            "objective": opt["objective"], "objective_units": obj_units,
+            "initial": initial, "final": final,
+            "improvement_percent": 100.0 * (initial - final) / initial,
+            "start": opt["start"], "start_design": start_design,
+            "start_resized_hx": resized, "design": design_values(prob),
+            "bounds": {"s_mm": list(opt["bounds"]["s"]), "L_m": list(opt["bounds"]["L"])},
+            "constraints": {name: list(b) for name, b in cons.items()},
+            "iterations": iterations, "model_evaluations": len(progress.evaluations),
+            "gradient_evaluations": int(result.deriv_evals),
+            "model_time_s": float(result.model_time), "gradient_time_s": float(result.deriv_time),
+            "start_solve_s": start_solve,
+            "failed_evaluations": int(getattr(prob.driver, "failed_evaluations", 0)),
+            "success": success, "message": message, "max_constraint_violation": violation,
+            "driver": type(prob.driver).__name__,
+            "optimizer": prob.driver.options["optimizer"],
+            "evaluations": progress.evaluations, "gradients": progress.gradients,
+            "floating_point_warnings": int(fp.count),
+        }
+        # written before the reports (a failing plot leaves the result in <out>.failed/), and
+        # again with the reports' time in timing_s
+        optimization["wall_s"] = timer.total()
+        atomic_write_json(out_dir / "optimization.json", optimization)
+        plots = [plot_convergence(out_dir / "driver_cases.sql", opt["objective"],
+                                  OBJECTIVE_OUTPUTS[opt["objective"]], cons, out_dir)]
+        write_run_files(out_dir, summary, extra_plots=plots, timing=timer)
+        optimization["timing_s"] = summary["timing_s"]
+        optimization["wall_s"] = timer.total()
+        atomic_write_json(out_dir / "optimization.json", optimization)
     if verbose:
         print(timer.line(), flush=True)
     return optimization

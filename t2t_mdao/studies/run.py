@@ -9,7 +9,7 @@ import openmdao.api as om
 from t2t_mdao.config.mission_case import MissionCase, load_mission_case
 from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
 from t2t_mdao.mission.thermal import HX_IDS
-from t2t_mdao.output import Recorder, ScratchFile, atomic_write_json, prepare_out_dir
+from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.reports import load_final_case, plot_mission, write_report_html
 
 
@@ -131,7 +131,9 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     ----------
     case : path-like, dict or MissionCase
     out : path-like, optional
-        Output folder (``reports/<case name>/`` by default).
+        Output folder (``reports/<case name>/`` by default). It is replaced only when the
+        run succeeds; a failed run leaves it as it was and writes ``<out>.failed/``
+        (:class:`~t2t_mdao.output.RunFolder`).
     engine_builder : callable, optional
         Replace the turbofan model (see :class:`~t2t_mdao.mission.ode.T2TMissionODE`).
     verbose : bool
@@ -145,10 +147,10 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     timer = StepTimer()
     if not isinstance(case, MissionCase):
         case = load_mission_case(case)
+    folder = RunFolder(out, default=case.name, kind="run")
     prob = build_mission_problem(case, engine_builder=engine_builder, name=f"t2t_run_{case.name}")
     prob.solve_log.verbose = verbose
-    out_dir = prepare_out_dir(out, default=case.name)
-    with ScratchFile(out_dir / "cases.sql") as scratch:
+    with folder, ScratchFile(folder.path / "cases.sql") as scratch:
         add_problem_recorder(prob, scratch.path)
         prob.setup()
         prob.final_setup()
@@ -162,10 +164,11 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
                       flush=True)
             prob.run_model()
         timer.lap("solve")
-        summary = finish_run(prob, case, out_dir, timer.total())
+        summary = finish_run(prob, case, folder.path, timer.total())
         timer.lap("reports")
-    summary = write_run_files(out_dir, summary, solver=solver_summary(prob, fp.count),
-                              timing=timer)
+        scratch.finish()
+        summary = write_run_files(folder.path, summary, solver=solver_summary(prob, fp.count),
+                                  timing=timer)
     if verbose:
         print(timer.line(), flush=True)
     return summary

@@ -20,6 +20,7 @@ import pytest
 
 from t2t_mdao.config.data import cases_dir
 from t2t_mdao.config.mission_case import read_case_file
+from t2t_mdao.mission.domain import check_phase
 from t2t_mdao.mission.problem import simulate_bdf
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.studies.run import run_case
@@ -69,8 +70,10 @@ def test_loop_energy_balances_close_at_every_node(short_mission):
 def test_states_finite_physical_and_second_law(short_mission):
     prob, case = short_mission
     thermal = prob.thermal
-    thermal.check_temperatures(prob, case)  # exchanger outlets inside the property fits
     for seg in case.segments:
+        # the domain the run checks after every phase (exchanger outlets inside the fits)
+        check_phase(prob.model._get_subsystem(f"traj.phases.{seg.name}"), seg,
+                    thermal.domain_limits())
         ts = f"traj.{seg.name}.timeseries"
         for name in thermal.states():
             v = prob.get_val(f"{ts}.{name}")
