@@ -22,8 +22,8 @@ def tmp_out(tmp_path):
 #: seconds of ``python benchmarks/test_suite.py``). They are collected first, and
 #: ``--no-loadscope-reorder`` (pyproject) keeps that order, so that the two workers of
 #: ``--dist loadfile`` take them before the light files (longest first) and finish together.
-HEAVY_FILES = ("test_thermal_mission.py", "test_hx_sizing_study.py", "test_hx_transient.py",
-               "test_optimize.py", "test_mission.py", "test_examples.py",
+HEAVY_FILES = ("test_thermal_mission.py", "test_hx_sizing_study.py", "test_optimize.py",
+               "test_mission.py", "test_faults.py", "test_examples.py", "test_hx_transient.py",
                "test_hx_transient_study.py")
 
 

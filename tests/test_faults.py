@@ -48,7 +48,7 @@ def earlier_run(tmp_path_factory):
     return out
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_run_stopped_mid_solve_keeps_the_earlier_results(tmp_path, earlier_run, signum):
     out = tmp_path / "out"
     subprocess.run(["cp", "-a", str(earlier_run), str(out)], check=True)
