@@ -32,6 +32,7 @@ ENV = {**os.environ, "OPENMDAO_REPORTS": "0", "MPLBACKEND": "Agg"}
 
 
 def load_module(cases=None):
+    sys.path.insert(0, str(TEST.parent))  # the test module imports the tests' helpers
     spec = importlib.util.spec_from_file_location("test_bad_inputs", TEST)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = mod

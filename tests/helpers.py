@@ -1,6 +1,8 @@
 """Shared test helpers (importable from every test module: pytest puts tests/ on the path)."""
 
+import hashlib
 import json
+from pathlib import Path
 
 import openmdao.api as om
 
@@ -47,3 +49,13 @@ def solved_mission(data):
     initialize_mission(prob, case)
     prob.run_model()
     return prob, case
+
+
+def folder_snapshot(root):
+    """``{relative path: sha256 of its bytes, or '<dir>'}`` of everything under ``root``: two
+    snapshots are equal when no file was changed, added or removed."""
+    out = {}
+    for path in sorted(Path(root).rglob("*")):
+        rel = str(path.relative_to(root))
+        out[rel] = "<dir>" if path.is_dir() else hashlib.sha256(path.read_bytes()).hexdigest()
+    return out

@@ -23,7 +23,6 @@ subprocesses against another version of the code; :func:`prepare`, :func:`snapsh
 """
 
 import csv
-import hashlib
 import io
 import json
 import math
@@ -39,6 +38,8 @@ from typing import Callable
 import pytest
 
 from t2t_mdao.config.data import cases_dir, data_path
+
+from helpers import folder_snapshot
 
 #: Data tables a probe folder gets a copy of (``data/`` beside its case files).
 DATA_FILES = ("mission_profile.csv", "reps_duty.csv", "hpeas_duty.csv", "drag_polar.csv",
@@ -908,13 +909,7 @@ def prepare(probe, tmp, run_dir):
     return ctx, [str(a) for a in probe.build(ctx)]
 
 
-def snapshot(root):
-    """``{relative path: sha256 of its bytes, or '<dir>'}`` of everything under ``root``."""
-    out = {}
-    for path in sorted(Path(root).rglob("*")):
-        rel = str(path.relative_to(root))
-        out[rel] = "<dir>" if path.is_dir() else hashlib.sha256(path.read_bytes()).hexdigest()
-    return out
+snapshot = folder_snapshot
 
 
 def changes(before, after):

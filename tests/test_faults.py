@@ -23,12 +23,9 @@ from t2t_mdao.cli import main
 from t2t_mdao.config.data import cases_dir
 from t2t_mdao.mission.solvers import PhaseNewton
 
+from helpers import folder_snapshot
+
 SCRATCH = Path("/dev/shm")
-
-
-def _snapshot(folder):
-    return {p.relative_to(folder): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file()}
 
 
 def _short_case(tmp_path, shipped, segments, extra=""):
@@ -52,7 +49,7 @@ def earlier_run(tmp_path_factory):
 def test_a_run_stopped_mid_solve_keeps_the_earlier_results(tmp_path, earlier_run, signum):
     out = tmp_path / "out"
     subprocess.run(["cp", "-a", str(earlier_run), str(out)], check=True)
-    before = _snapshot(out)
+    before = folder_snapshot(out)
     env = {**os.environ, "OPENMDAO_REPORTS": "0", "MPLBACKEND": "Agg"}
     proc = subprocess.Popen([sys.executable, "-m", "t2t_mdao", "run",
                              str(_short_case(tmp_path, "mission.toml", 6)), "--out", str(out)],
@@ -69,7 +66,7 @@ def test_a_run_stopped_mid_solve_keeps_the_earlier_results(tmp_path, earlier_run
     lines = stderr.strip().splitlines()
     assert len(lines) == 1 and f"interrupted by {signal.Signals(signum).name}" in lines[0]
     assert "Traceback" not in stdout + stderr
-    assert _snapshot(out) == before  # the earlier results, byte for byte
+    assert folder_snapshot(out) == before  # the earlier results, byte for byte
     failed = tmp_path / "out.failed"
     assert str(failed) in lines[0]
     assert (failed / "cases.sql").stat().st_size > 0

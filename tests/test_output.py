@@ -22,11 +22,7 @@ from t2t_mdao.output import (
     vars_exec_order,
 )
 
-
-def _snapshot(folder):
-    """Every file of ``folder`` (relative path -> bytes)."""
-    return {p.relative_to(folder): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file()}
+from helpers import folder_snapshot
 
 
 def _earlier_run(tmp_path):
@@ -46,8 +42,9 @@ def test_a_successful_run_replaces_the_earlier_results_as_a_whole(tmp_path, monk
     with folder:
         assert folder.path.parent == tmp_path and folder.path != out
         (folder.path / "summary.json").write_text('{"case": "new"}')
-        assert _snapshot(out)[type(out)("cases.sql")] == b"earlier recorder"  # untouched
-    assert _snapshot(out) == {type(out)("summary.json"): b'{"case": "new"}'}  # no stale file
+        assert (out / "cases.sql").read_bytes() == b"earlier recorder"  # untouched
+    assert list(folder_snapshot(out)) == ["summary.json"]  # no stale file
+    assert (out / "summary.json").read_text() == '{"case": "new"}'
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no staging, no .failed
     assert oct(out.stat().st_mode & 0o777) == oct(0o777 & ~_umask())
 
@@ -61,13 +58,13 @@ def _umask():
 @pytest.mark.parametrize("error", [RuntimeError("solver blew up"), Interrupted(signal.SIGTERM)])
 def test_a_failed_run_keeps_the_earlier_results_and_its_partial_ones_beside(tmp_path, error):
     out = _earlier_run(tmp_path)
-    before = _snapshot(out)
+    before = folder_snapshot(out)
     with pytest.raises(type(error)) as info:
         with RunFolder(out, default="x", kind="run") as folder:
             with ScratchFile(folder.path / "cases.sql") as scratch:
                 scratch.path.write_bytes(b"partial recorder")
                 raise error
-    assert _snapshot(out) == before
+    assert folder_snapshot(out) == before
     failed = tmp_path / "out.failed"
     assert info.value.failed_folder == failed
     assert (failed / "cases.sql").read_bytes() == b"partial recorder"
