@@ -162,17 +162,21 @@ def _kept(exc):
 
 
 def _error_log(command, exc):
-    """Write the traceback of an internal error to a log file; return its path."""
+    """Write the traceback of an internal error to a log file; return where it is, as the
+    message says it."""
     import tempfile
     import traceback
 
     folder = getattr(exc, "failed_folder", None)
     if folder is not None:
-        return folder / "error.log"  # RunFolder wrote it
+        return f"traceback in {folder / 'error.log'}"  # RunFolder wrote it
     path = Path(tempfile.gettempdir()) / (f"t2t-{command}-{time.strftime('%Y%m%d-%H%M%S')}-"
                                           f"{os.getpid()}.log")
-    path.write_text("".join(traceback.format_exception(type(exc), exc, exc.__traceback__)))
-    return path
+    try:
+        path.write_text("".join(traceback.format_exception(type(exc), exc, exc.__traceback__)))
+    except OSError as err:  # still one line: say why there is no log
+        return f"no traceback log: {path}: {err.strerror}"
+    return f"traceback in {path}"
 
 
 def main(argv=None):
@@ -211,8 +215,8 @@ def main(argv=None):
         return 1
     except Exception as exc:  # an internal failure: its traceback goes to a log
         log = _error_log(args.command, exc)
-        print(f"{prefix}: internal error: {type(exc).__name__}: {_one_line(exc)} (traceback in "
-              f"{log})", file=sys.stderr)
+        print(f"{prefix}: internal error: {type(exc).__name__}: {_one_line(exc)} ({log})",
+              file=sys.stderr)
         return 1
     return 0
 
