@@ -17,9 +17,8 @@ from t2t_mdao.components.propulsion.turbofan.gas import R_AIR_TF, T_REF, Gas
 from t2t_mdao.components.propulsion.turbofan.inner import (
     _Inner,
     _mixed_out,
-    _T_from_h,
+    _T_from,
     _T_from_mach,
-    _T_from_phi,
     _throat,
 )
 from t2t_mdao.components.propulsion.turbofan.jets import Jet, jexp, jlog, jsqrt
@@ -62,11 +61,11 @@ def _design_cycle(p, fan_PR, full):
              mach=one(p.design_mach), T_fuel=one(T_REF))
     fs = _freestream(u, p, {})
     g2, Pt2 = fs["g2"], fs["Pt2"]
-    T13, _ = _T_from_phi(g2.phi + R_AIR_TF * math.log(fan_PR) / p.e_fan, None,
+    T13, _ = _T_from("phi", g2.phi + R_AIR_TF * math.log(fan_PR) / p.e_fan, None,
                          1.3 * fs["Tt0"].v)
     g13 = Gas(T13)
     hpc_PR = p.OPR / fan_PR
-    T3, _ = _T_from_phi(g13.phi + R_AIR_TF * math.log(hpc_PR) / p.e_hpc, None, 2.0 * T13.v)
+    T3, _ = _T_from("phi", g13.phi + R_AIR_TF * math.log(hpc_PR) / p.e_hpc, None, 2.0 * T13.v)
     g3 = Gas(T3)
     T4 = one(p.T4_max)
     far = _burner_far(g3, T4, fs["h_fuel"], p)
@@ -74,9 +73,9 @@ def _design_cycle(p, fan_PR, full):
     W25 = 1.0  # per kg/s of core air; scaled to the rated thrust below
     W4 = W25 * (1.0 + far)
     W2 = W25 * (1.0 + p.BPR)
-    T45, _ = _T_from_h(g4.h - W25 * (g3.h - g13.h) / (p.eta_mech_hp * W4), far, 0.8 * T4.v)
+    T45, _ = _T_from("h", g4.h - W25 * (g3.h - g13.h) / (p.eta_mech_hp * W4), far, 0.8 * T4.v)
     g45 = Gas(T45, far)
-    T5, _ = _T_from_h(g45.h - W2 * (g13.h - g2.h) / (p.eta_mech_lp * W4), far, 0.8 * T45.v)
+    T5, _ = _T_from("h", g45.h - W2 * (g13.h - g2.h) / (p.eta_mech_lp * W4), far, 0.8 * T45.v)
     g5 = Gas(T5, far)
     Pt13 = Pt2 * fan_PR
     Pt3 = Pt13 * hpc_PR
@@ -95,13 +94,13 @@ def _design_cycle(p, fan_PR, full):
     P16s = Pt16 * jexp(-(g13.phi - g16s.phi) / R_AIR_TF)
     V16 = jsqrt(2.0 * (g13.h - g16s.h))
     A16 = W16 * R_AIR_TF * T16s / (P16s * V16)
-    T6s, _ = _T_from_phi(g5.phi - g4.R * jlog(Pt6 / P16s), far, 0.97 * T5.v)
+    T6s, _ = _T_from("phi", g5.phi - g4.R * jlog(Pt6 / P16s), far, 0.97 * T5.v)
     g6s = Gas(T6s, far)
     V6 = jsqrt(2.0 * (g5.h - g6s.h))
     A6 = W4 * g4.R * T6s / (P16s * V6)
     W6A = W4 + W16
     far6A = far * W25 / (W25 + W16)
-    Tt6A, _ = _T_from_h((W4 * g5.h + W16 * g13.h) / W6A, far6A, 0.5 * (T5.v + T13.v))
+    Tt6A, _ = _T_from("h", (W4 * g5.h + W16 * g13.h) / W6A, far6A, 0.5 * (T5.v + T13.v))
     g6A = Gas(Tt6A, far6A)
     impulse = P16s * (A6 + A16) + W4 * V6 + W16 * V16
     T6As, _, _, Pt6A, okm = _mixed_out(_Inner((), {}), Tt6A, g6A, far6A, W6A, impulse, A6 + A16,
@@ -139,8 +138,8 @@ def design_isentropic_efficiencies(design):
         return Gas(Jet(np.atleast_1d(float(T))), None if f is None else Jet(np.atleast_1d(f)))
 
     def T_ideal(g_in, f, ln_pr):
-        T, _ = _T_from_phi(g_in.phi + g_in.R * ln_pr, None if f is None else Jet(np.atleast_1d(f)),
-                           g_in.T.v)
+        fuel = None if f is None else Jet(np.atleast_1d(f))
+        T, _ = _T_from("phi", g_in.phi + g_in.R * ln_pr, fuel, g_in.T.v)
         return gas(float(np.real(T.v[0])), f)
 
     def comp(T_in, T_out, pr):

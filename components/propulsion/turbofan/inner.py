@@ -70,22 +70,14 @@ def _solve_1d(resid, x0, lo, hi, increasing, params, tol=1e-12, maxiter=60):
     return Jet(x, _dmul(rj.d, -1.0 / rx)), ok
 
 
-def _T_from_h(h_target, f, guess):
-    """Temperature at which the gas has sensible enthalpy ``h_target`` (Jet)."""
-    def r(T, h, ff):
-        return Gas(T, ff).h - h
-    shape = np.shape(h_target.v)
+def _T_from(prop, target, f, guess):
+    """Temperature at which the gas property ``prop`` (``"h"``, the sensible enthalpy, or
+    ``"phi"``, the entropy function) equals ``target`` (Jet)."""
+    def r(T, value, ff):
+        return getattr(Gas(T, ff), prop) - value
+    shape = np.shape(target.v)
     return _solve_1d(r, guess, np.full(shape, T_MIN_GAS), np.full(shape, T_MAX_GAS), True,
-                     (h_target, f))
-
-
-def _T_from_phi(phi_target, f, guess):
-    """Temperature at which the entropy function equals ``phi_target`` (Jet)."""
-    def r(T, ph, ff):
-        return Gas(T, ff).phi - ph
-    shape = np.shape(phi_target.v)
-    return _solve_1d(r, guess, np.full(shape, T_MIN_GAS), np.full(shape, T_MAX_GAS), True,
-                     (phi_target, f))
+                     (target, f))
 
 
 def _T_from_mach(Tt, gt, f, M):
