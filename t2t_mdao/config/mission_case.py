@@ -145,6 +145,11 @@ MISSION_SCHEMA = {
         "predictor_sub_solves": Field(int, 2, lo=0, hi=1000,
                                       doc="predictor iterations with the ODE's loops solved "
                                           "inside"),
+        "predictor_warm_sub_solves": Field(int, 0, lo=0, hi=1000,
+                                           doc="the same for a phase started from its own "
+                                               "converged solution (an optimizer's next "
+                                               "iterate, a re-run): 0 is plain Newton from "
+                                               "the start"),
         "predictor_atol": Field(float, 1e-6, lo=0.0, hi=1.0, lo_open=True,
                                 doc="residual norm where the predictor hands over to the "
                                     "nested solve (above the plain Newton norm's round-off, "

@@ -231,8 +231,9 @@ def build_trajectory(case, engine_builder, thermal=None, timeseries=(), log=None
                             fix_initial=first, ref=info["ref"], defect_ref=info["defect_ref"])
         nested = thermal is not None and sol["ode_solver"] == "newton"
         predictor = ({"sub_solves": sol["predictor_sub_solves"], "atol": sol["predictor_atol"],
-                      "maxiter": sol["predictor_maxiter"]} if nested and sol["predictor"]
-                     else None)
+                      "maxiter": sol["predictor_maxiter"],
+                      "warm_sub_solves": sol["predictor_warm_sub_solves"]}
+                     if nested and sol["predictor"] else None)
         newton = PhaseNewton(log=log, predictor=predictor, floor_atol=sol["newton_floor_atol"],
                              solve_subsystems=True,
                              max_sub_solves=sol["newton_maxiter"], maxiter=sol["newton_maxiter"],

@@ -38,6 +38,14 @@ arithmetic allows:
   and one phase evaluation fewer than a hand-over from the predictor.
   On the two segments: 182 evaluations of each exchanger before the three changes, 112 with
   the two line searches, 84 with the predictor as well; the same fuel to 1e-11.
+* A phase started from its own converged solution of nearby inputs (an optimizer's next
+  iterate, a re-run; not a phase seeded again by ``before_solve``) is a *warm start*: its
+  predictor does ``warm_sub_solves`` nested iterations, by default none, so Newton steps on
+  the whole phase from its first iteration, with no loop solve before it. A nested
+  iteration costs 2-5 s in the integrated case, a plain one 0.6-1.2 s, and from a warm
+  start plain steps converge as fast: the warm re-solve of the integrated case's first
+  three segments after a 1 % change of the 18 exchanger variables took 11.1 s instead of
+  21.6 s (11 Newton iterations both), the fuel equal to 1e-12.
 * :class:`PhaseNewton` accepts a nested solve that has reached the round-off floor of its
   residual: where the norm stays within ``floor_atol`` of the same level for
   ``stall_limit`` iterations (OpenMDAO's stall test, absolute) and ends at or below
@@ -191,10 +199,11 @@ class PhaseNewton(om.NewtonSolver):
     ----------
     log : SolveLog or None
     predictor : dict or None
-        ``{"sub_solves": int, "atol": float, "maxiter": int}``: the predictor's iterations
-        with the subsystems solved inside, the residual norm where it hands over to the
-        nested solve (above the plain Newton norm's round-off floor) and its most
-        iterations. None: the nested solve only.
+        ``{"sub_solves": int, "atol": float, "maxiter": int, "warm_sub_solves": int or
+        None}``: the predictor's iterations with the subsystems solved inside, the residual
+        norm where it hands over to the nested solve (above the plain Newton norm's
+        round-off floor), its most iterations, and the nested iterations of a warm start
+        (module docstring; None: ``sub_solves``). None: the nested solve only.
     floor_atol : float or None
         The round-off floor accepted as convergence (module docstring): with ``stall_limit``
         > 0, a nested solve whose norm stalls (within ``floor_atol``) at or below it is
@@ -229,6 +238,9 @@ class PhaseNewton(om.NewtonSolver):
         #: called with the phase after every converged solve (not under complex step): the
         #: check of its physical domain (t2t_mdao/mission/domain.py), which may raise
         self.after_solve = None
+        #: the phase has converged before and has not been re-seeded since: its present
+        #: outputs are a converged solution of nearby inputs (a warm start)
+        self._converged_before = False
 
     def _single_iteration(self):
         # om.NewtonSolver evaluates the model after every iteration. When the line search
@@ -256,10 +268,17 @@ class PhaseNewton(om.NewtonSolver):
         tolerance is undone."""
         system = self._system()
         opts = self.options
-        nested = {k: opts[k] for k in ("max_sub_solves", "atol", "maxiter",
+        nested = {k: opts[k] for k in ("solve_subsystems", "max_sub_solves", "atol", "maxiter",
                                        "err_on_non_converge")}
         start = system._outputs.asarray(copy=True)
-        opts["max_sub_solves"] = self.predictor["sub_solves"]
+        sub_solves = self.predictor["sub_solves"]
+        if self._converged_before and self.predictor.get("warm_sub_solves") is not None:
+            # a warm start (an optimizer's next iterate): the phase's own converged solution
+            sub_solves = self.predictor["warm_sub_solves"]
+        if sub_solves == 0:
+            # plain Newton from the start: the first residual evaluated, the loops not solved
+            opts["solve_subsystems"] = False
+        opts["max_sub_solves"] = sub_solves
         opts["atol"] = atol = max(self.predictor["atol"], nested["atol"])
         opts["maxiter"] = self.predictor["maxiter"]
         opts["err_on_non_converge"] = False
@@ -279,7 +298,7 @@ class PhaseNewton(om.NewtonSolver):
                 self.log.fallbacks += 1
         # stopped within its nested iterations (a warm start): the last iterate had its
         # loops solved and its residuals evaluated, as the corrector's start would
-        self._resume = ok and self._iter_count <= self.predictor["sub_solves"]
+        self._resume = ok and self._iter_count <= sub_solves and sub_solves > 0
         return self._iter_count
 
     def _iter_initialize(self):
@@ -308,6 +327,7 @@ class PhaseNewton(om.NewtonSolver):
         self._residuals_current = self._resume = False
         if self.before_solve is not None:
             seed, self.before_solve = self.before_solve, None
+            self._converged_before = False
             seed()
         t0 = time.perf_counter()
         converged = False
@@ -322,6 +342,7 @@ class PhaseNewton(om.NewtonSolver):
             iterations += self._iter_count
             converged = True
         finally:
+            self._converged_before = converged
             self._log_solve(iterations, converged, t0)
         if self.after_solve is not None and not self._system().under_complex_step:
             self.after_solve(self._system())

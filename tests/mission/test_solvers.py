@@ -207,6 +207,35 @@ def test_a_warm_predictor_costs_what_the_nested_solve_costs():
     assert cold[0].model.nonlinear_solver.resumed == 0
 
 
+def test_a_warm_start_is_solved_by_plain_newton_from_the_start():
+    # an optimizer's next iterate: the phase starts from its own converged solution of
+    # nearby inputs. With warm_sub_solves = 0 the predictor takes plain Newton steps from the
+    # first one (no loop solve before it): the same answer for fewer evaluations of the
+    # loop; a phase seeded again (before_solve) is solved from its seeds as a cold one
+    runs = {}
+    for warm in (None, 0):
+        pred = {"sub_solves": 2, "atol": 1e-6, "maxiter": 10, "warm_sub_solves": warm}
+        prob, log, comp = _nested(4.0, 3.0, pred, power=2)
+        newton = prob.model.nonlinear_solver
+        start, skipped = comp.evaluations, newton.skipped_evaluations
+        prob.set_val("balance.rhs:a", 0.01)  # x = a**2 / 2 = 2.01
+        prob.run_model()
+        runs[warm] = (prob.get_val("a")[0], comp.evaluations - start, log)
+        plain = newton.skipped_evaluations - skipped
+        assert log.fallbacks == 0 and all(r[4] for r in log.records)
+        if warm == 0:
+            # its steps were plain: each evaluated once, by the line search
+            assert plain > 0
+            newton.before_solve = lambda: None  # re-seeded: a cold start again
+            prob.set_val("balance.rhs:a", 0.02)
+            prob.run_model()
+            assert_near_equal(prob.get_val("a")[0], np.sqrt(4.04), 1e-12)
+            assert newton._converged_before
+    for a, _, _ in runs.values():
+        assert_near_equal(a, np.sqrt(4.02), 1e-12)
+    assert runs[0][1] < runs[None][1]
+
+
 def test_predictor_that_diverges_is_undone():
     # from a = 10 the predictor's plain steps (after one nested step, to a = 5.2) go to
     # a = 2.99, 0.20, 27, -8e3, 2e11: the loop's residual, arctan(x - a**2 / 2), is flat
