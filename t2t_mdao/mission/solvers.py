@@ -296,8 +296,9 @@ class PhaseNewton(om.NewtonSolver):
             system._outputs.set_val(start)
             if self.log is not None:
                 self.log.fallbacks += 1
-        # stopped within its nested iterations (a warm start): the last iterate had its
-        # loops solved and its residuals evaluated, as the corrector's start would
+        # stopped within its nested iterations (a start near the solution): the last
+        # iterate had its loops solved and its residuals evaluated, as the corrector's
+        # start would; a plain predictor (no nested iterations) always hands over
         self._resume = ok and self._iter_count <= sub_solves and sub_solves > 0
         return self._iter_count
 
