@@ -7,7 +7,7 @@ from pathlib import Path
 import openmdao.api as om
 
 from t2t_mdao.config.data import cases_dir, read_design_points
-from t2t_mdao.config.mission_case import load_mission_case
+from t2t_mdao.config.mission_case import load_mission_case, read_case_file
 from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
 
 #: The shipped per-HX global optima (``t2t size-hx --method global``, seed 0), the
@@ -38,6 +38,22 @@ def component_problem(comp, **values):
         prob.set_val(k, v)
     prob.run_model()
     return prob
+
+
+#: Profile segments of the short thermal missions (the acceleration from Mach 0 and the
+#: transonic climb from 1,000 ft to 35 kft, 483 s).
+SHORT_THERMAL_SEGMENTS = 2
+
+
+def short_case_data(case="integrated.toml", **sections):
+    """A shipped case's data flying only the first ``SHORT_THERMAL_SEGMENTS`` segments of the
+    profile (``mission.segments``), with ``sections`` (``{section: {field: value}}``) on
+    top."""
+    data = read_case_file(cases_dir() / case)
+    data["mission"]["segments"] = SHORT_THERMAL_SEGMENTS
+    for section, values in sections.items():
+        data.setdefault(section, {}).update(values)
+    return data
 
 
 def solved_mission(data):

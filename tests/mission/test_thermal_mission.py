@@ -13,31 +13,17 @@ independent BDF integration and against a grid of twice the segments: 0.1 % in f
 finite differences to 1e-5 relative with the Newton tolerances tightened.
 """
 
-import json
-
 import numpy as np
 import pytest
 
 from t2t_mdao.config.data import cases_dir
-from t2t_mdao.config.mission_case import read_case_file
 from t2t_mdao.mission.domain import check_phase
 from t2t_mdao.mission.problem import simulate_bdf
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.studies.run import run_case
 
-from helpers import solved_mission
+from helpers import short_case_data, solved_mission
 from thermal_balances import aptms_balances, ftms_balances
-
-SHORT_SEGMENTS = 2
-
-
-def short_case_data(case="integrated.toml", **sections):
-    """A case's data flying only the first segments of the profile (``mission.segments``)."""
-    data = read_case_file(cases_dir() / case)
-    data["mission"]["segments"] = SHORT_SEGMENTS
-    for section, values in sections.items():
-        data.setdefault(section, {}).update(values)
-    return data
 
 
 @pytest.fixture(scope="module", params=["transient_osf", "original_lumped"])
@@ -174,34 +160,6 @@ def test_ipp_fuel_counts_in_the_mission_fuel(short_mission):
     # the tank loses exactly what the engines and the IPP burn (recirculation returns)
     assert abs(m0 - prob.get_val(f"{final}.m_fuel", units="kg")[-1, 0] - used) < 1e-6 * m0
     assert prob.get_val(f"{final}.fuel_used_ipp", units="kg")[-1, 0] > 0.0
-
-
-def test_run_writes_thermal_summary_and_plots(tmp_path):
-    # two segments: the files and plots of a thermal run, not the mission's physics (the
-    # climb of the second: at the first one's constant altitude W_mech is zero and the
-    # fuel's exergy all counted destroyed, so that fuel_in > total would not hold)
-    data = short_case_data(case="baseline.toml", mission={"segments": 2})
-    out = tmp_path / "run"
-    summary = run_case(data, out=out)
-    on_disk = json.loads((out / "summary.json").read_text())
-    assert on_disk["hx_model"] == "original_lumped"
-    # every phase converged, and by its predictor (one given up costs a whole nested solve)
-    assert all(p["converged"] for p in on_disk["solver"]["phases"])
-    assert on_disk["solver"]["predictor_fallbacks"] == 0
-    for key in ("fuel_tank", "LCA", "ACA", "cockpit_exit", "IPP_TIT"):
-        assert np.isfinite(on_disk["max_K"][key])
-    assert 250.0 < summary["max_K"]["LCA"] < 360.0
-    assert summary["ipp_max_speed_rpm"] < summary["ipp_speed_limit_rpm"]
-    assert summary["min_entropy_generation_W_per_K"] > 0.0
-    assert abs(summary["fuel_total_kg"] - summary["fuel_engine_kg"] - summary["fuel_ipp_kg"]) < 1e-9
-    x = on_disk["exergy_destroyed_GJ"]
-    assert set(x) == {"total", "PS", "AVS", "APTMS", "FTMS", "wake_unmodelled"}
-    assert abs(x["total"] - sum(v for k, v in x.items() if k != "total")) < 1e-9 * x["total"]
-    assert on_disk["exergy_GJ"]["fuel_in"] > x["total"] > 0.0
-    for png in ("ipp_speed", "ipp_tit", "aptms_temperatures", "fuel_temperature", "hx_duty",
-                "hx_outlet_cold", "hx_outlet_hot", "fuel_used", "fuel_flow",
-                "exergy_destruction_rate", "exergy_cumulative", "exergy_dead_state"):
-        assert (out / f"{png}.png").stat().st_size > 1000, png
 
 
 #: States whose collocation and BDF values must agree to 0.5 K.

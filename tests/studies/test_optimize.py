@@ -12,7 +12,6 @@ import numpy as np
 import openmdao
 import openmdao.api as om
 import pytest
-from test_thermal_mission import short_case_data
 
 from t2t_mdao.cli import main
 from t2t_mdao.config.data import cases_dir
@@ -34,6 +33,8 @@ from t2t_mdao.studies.optimize import (
     optimize_settings,
     solve_final_design,
 )
+
+from helpers import short_case_data
 
 
 class FlakyParaboloid(om.ExplicitComponent):
