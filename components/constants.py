@@ -38,6 +38,10 @@ DEFAULT_ETA_0 = 0.8
 DEFAULT_DESIGN_PRESSURE = P_STD
 #: Pressure-drop window of every exchanger side, Pa (docs/model.md §9).
 DP_MIN, DP_MAX = 1.0, 30.0e3
+#: Largest core-outlet Mach number of a gas side in the engineering sizing: compact cores
+#: are designed well below choking (outlet Mach of 0.2-0.4 is usual practice, Shah & Sekulic
+#: sec. 6.2); 0.5 leaves room for the higher flows and lower pressures off design.
+DEFAULT_MACH_MAX = 0.5
 
 #: Lower heating value of JP-8, J/kg (docs/model.md §8: the default fuel exergy H*).
 LHV_JP8 = 43.2e6

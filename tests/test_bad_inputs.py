@@ -489,6 +489,9 @@ def _case_file_probes():
         "hx-model-magic": ({"hx.model": "magic"}, "hx.model"),
         "hx-sizing-method-best": ({"hx.sizing_method": "best"}, "hx.sizing_method"),
         "hx-sizing-case-missing": ({"hx.sizing_case": "missing.toml"}, "hx.sizing_case"),
+        "hx-sizing-case-engineering": (
+            {"hx.sizing_case": str(cases_dir() / "hx_sizing_engineering.toml")},
+            "hx_sizing.physics"),
         "profile-missing": ({"mission.profile": "nope.csv"}, "mission.profile"),
         "thermal-n_axial-zero": ({"thermal.enabled": True, "thermal.n_axial": 0},
                                  "thermal.n_axial"),
@@ -519,6 +522,10 @@ def _case_file_probes():
                for pid, (edits, frag) in opt_probes.items()]
     sizing_probes = {
         "eta_0-zero": ({"hx_sizing.eta_0": 0.0}, "hx_sizing.eta_0"),
+        "physics-exact": ({"hx_sizing.physics": "exact"}, "hx_sizing.physics"),
+        "mach_max-one": ({"hx_sizing.mach_max": 1.0}, "hx_sizing.mach_max"),
+        "correlation_range-ignore": ({"hx_sizing.correlation_range": "ignore"},
+                                     "hx_sizing.correlation_range"),
         "material-wood": ({"hx_sizing.material": "wood"}, "hx_sizing.material"),
         "samples-1": ({"hx_sizing.global.samples": 1}, "hx_sizing.global.samples"),
         "unknown-section": ({"hx_sizingg": {"eta_0": 0.8}}, "hx_sizingg"),

@@ -23,6 +23,30 @@ MB_J = (0.6522, np.array([-0.5403, -0.1541, 0.1499, -0.0678]),
         5.269e-5, np.array([1.340, 0.504, 0.456, -1.055]), 0.1)
 
 
+#: Range of the data behind the correlation (Manglik & Bergles 1995, sec. "Correlations":
+#: 18 offset-strip-fin cores of Kays & London, Walters, London & Shah and Mochizuki & Yagi):
+#: inside it f and j are within about 20 % of the data; outside it they are extrapolated.
+MB_RANGE = {"alpha": (0.134, 0.997), "delta": (0.012, 0.048), "gamma": (0.041, 0.121),
+            "Re": (120.0, 1.0e4)}
+
+
+def correlation_range_flags(values):
+    """Whether each quantity of ``MB_RANGE`` lies inside the Manglik-Bergles data range.
+
+    Parameters
+    ----------
+    values : dict
+        ``alpha``, ``delta``, ``gamma``, ``Re``: arrays (any shape).
+
+    Returns
+    -------
+    dict
+        ``{name: bool array}``, True where inside.
+    """
+    return {name: (np.asarray(values[name]) >= lo) & (np.asarray(values[name]) <= hi)
+            for name, (lo, hi) in MB_RANGE.items()}
+
+
 def blended_power_law(log_x, coeffs):
     """Evaluate ``c0 prod(x**a) (1 + c1 prod(x**b))**p`` and its log-derivatives.
 

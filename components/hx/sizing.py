@@ -27,14 +27,21 @@ import numpy as np
 import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD
+from t2t_mdao.components.hx.compressible import CompressibleCorePressureDrop
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS, PlateFinGeometry
 from t2t_mdao.components.hx.osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
-from t2t_mdao.components.properties.fluids import FluidProperties
+from t2t_mdao.components.properties.fluids import FluidProperties, get_fluid
 
 #: Sign of the temperature change of each side along the flow: cold heats, hot cools.
 SIDE_SIGN = np.array([1.0, -1.0])
 NTU_SPLITS = ("equal_resistance", "equal_ntu")
 FIN_EFFICIENCY_MODES = ("fixed", "variable")
+#: ``original``: the original's sizing (properties at the inlet, viscosity at the film
+#: temperature, core-friction pressure drop at the inlet density). ``engineering``: every
+#: property at the bulk-mean temperature (iterated with the outlet temperatures), the
+#: header-to-header pressure drop with entrance and exit losses, compressible on gas sides
+#: (:mod:`~t2t_mdao.components.hx.compressible`), and the core-outlet Mach number.
+PHYSICS = ("original", "engineering")
 
 
 class InfeasibleDutyError(om.AnalysisError):
@@ -75,8 +82,11 @@ def counterflow_ntu(eps, c_ratio):
 class MeanFilmTemperature(om.ExplicitComponent):
     """Temperature at which viscosity is evaluated in the sizing (docs/model.md §7.4 step 1).
 
-    ``T_film = T_in + sign Q / (2 mdot c_p)``: the mean of the inlet temperature and the
-    approximate outlet temperature, with ``sign = +1`` on the cold side and ``-1`` on the hot.
+    ``T_out = T_in + sign Q / (mdot c_p)`` and ``T_film = (T_in + T_out) / 2``, with
+    ``sign = +1`` on the cold side and ``-1`` on the hot. With ``c_p`` at the inlet (the
+    original's form) ``T_out`` is approximate; with ``c_p`` at ``T_film`` (the engineering
+    physics, solved together with the properties) it is the outlet temperature and
+    ``T_film`` the bulk-mean temperature.
 
     Inputs
     ------
@@ -87,7 +97,7 @@ class MeanFilmTemperature(om.ExplicitComponent):
 
     Outputs
     -------
-    T_film : (2,), K
+    T_film, T_out : (2,), K
     """
 
     def setup(self):
@@ -96,21 +106,26 @@ class MeanFilmTemperature(om.ExplicitComponent):
         self.add_input("cp", val=[1000.0, 1000.0], units="J/(kg*K)", desc="specific heat at inlet")
         self.add_input("Q", val=1.0e4, units="W", desc="design heat load")
         self.add_output("T_film", val=[290.0, 310.0], units="K",
-                        desc="mean of inlet and approximate outlet temperature")
+                        desc="mean of inlet and outlet temperature")
+        self.add_output("T_out", val=[300.0, 300.0], units="K",
+                        desc="outlet temperature at the design duty")
         ar = np.arange(2)
-        self.declare_partials("T_film", "T_in", rows=ar, cols=ar, val=1.0)
-        self.declare_partials("T_film", ["mdot", "cp"], rows=ar, cols=ar)
-        self.declare_partials("T_film", "Q", rows=ar, cols=np.zeros(2, dtype=int))
+        for out in ("T_film", "T_out"):
+            self.declare_partials(out, "T_in", rows=ar, cols=ar, val=1.0)
+            self.declare_partials(out, ["mdot", "cp"], rows=ar, cols=ar)
+            self.declare_partials(out, "Q", rows=ar, cols=np.zeros(2, dtype=int))
 
     def compute(self, inputs, outputs):
-        outputs["T_film"] = inputs["T_in"] + SIDE_SIGN * inputs["Q"] / (
-            2.0 * inputs["mdot"] * inputs["cp"])
+        dT = SIDE_SIGN * inputs["Q"] / (inputs["mdot"] * inputs["cp"])
+        outputs["T_out"] = inputs["T_in"] + dT
+        outputs["T_film"] = inputs["T_in"] + 0.5 * dT
 
     def compute_partials(self, inputs, partials):
-        dT = SIDE_SIGN * inputs["Q"] / (2.0 * inputs["mdot"] * inputs["cp"])
-        partials["T_film", "mdot"] = -dT / inputs["mdot"]
-        partials["T_film", "cp"] = -dT / inputs["cp"]
-        partials["T_film", "Q"] = dT / inputs["Q"]
+        dT = SIDE_SIGN * inputs["Q"] / (inputs["mdot"] * inputs["cp"])
+        for out, w in (("T_out", 1.0), ("T_film", 0.5)):
+            partials[out, "mdot"] = -w * dT / inputs["mdot"]
+            partials[out, "cp"] = -w * dT / inputs["cp"]
+            partials[out, "Q"] = w * dT / inputs["Q"]
 
 
 class DesignPointNtu(om.ExplicitComponent):
@@ -604,16 +619,66 @@ class CoreMassAndArea(om.ExplicitComponent):
             partials["m_hx", "rho"] = A_c * L
 
 
+class BulkMeanProperties(om.Group):
+    """Outlet temperatures and properties at the bulk-mean temperature, solved together.
+
+    ``c_p`` sets the outlet temperature at the design duty
+    (:class:`MeanFilmTemperature`), which sets the bulk-mean temperature, at which every
+    property is evaluated: a small cycle, solved by Newton to 1e-12 (two or three
+    iterations: the dependence is weak). The solve starts from ``c_p`` at the inlet
+    temperatures (``guess_nonlinear``).
+
+    Promoted inputs ``T_in``, ``mdot``, ``Q``, ``P``; outputs ``T_film`` (the bulk mean),
+    ``T_out``, ``rho``, ``cp``, ``k``, ``mu``.
+
+    Options
+    -------
+    fluids : (cold, hot) fluid names
+    """
+
+    def initialize(self):
+        self.options.declare("fluids", types=(tuple, list), desc="(cold, hot) fluid names")
+
+    def setup(self):
+        self.add_subsystem("film_T", MeanFilmTemperature(),
+                           promotes_inputs=["T_in", "mdot", "cp", "Q"],
+                           promotes_outputs=["T_film", "T_out"])
+        self.add_subsystem("props", FluidProperties(num_nodes=None,
+                                                    fluids=tuple(self.options["fluids"]),
+                                                    properties=("rho", "cp", "k", "mu")),
+                           promotes_inputs=[("T", "T_film"), "P"],
+                           promotes_outputs=["rho", "cp", "k", "mu"])
+        newton = self.nonlinear_solver = om.NewtonSolver(
+            solve_subsystems=False, maxiter=20, atol=1e-12, rtol=1e-12, iprint=-1,
+            err_on_non_converge=True)
+        newton.options["stall_limit"] = 3
+        self.linear_solver = om.DirectSolver()
+
+    def guess_nonlinear(self, inputs, outputs, residuals):
+        T_in = np.real(inputs["film_T.T_in"])
+        outputs["cp"] = [get_fluid(name).cp(T)[0]
+                         for name, T in zip(self.options["fluids"], T_in)]
+
+
 class HXSizing(om.Group):
     """Design-point sizing of one offset-strip-fin counter-flow exchanger.
 
     Promoted inputs: ``T_in``, ``mdot``, ``P`` (2,) and ``Q`` (the design point); ``s``,
     ``h``, ``l``, ``t_f``, ``t`` (2,) and ``L`` (the geometry, m). Promoted outputs include
-    ``dP``, ``m_hx``, ``A_c``, ``A_s``, ``Re``, ``eps``, ``NTU`` and the geometry ratios.
+    ``dP``, ``m_hx``, ``A_c``, ``A_s``, ``Re``, ``eps``, ``NTU`` and the geometry ratios;
+    with ``physics='engineering'`` also ``T_out``, ``mach_out``, ``K_c`` and ``K_e``.
+
+    ``physics='original'``: properties at the inlet, viscosity at the mean film temperature,
+    core friction at the inlet density (docs/model.md §7.4). ``physics='engineering'``:
+    the properties at the bulk-mean temperature, solved together with the outlet
+    temperatures by a Newton solver on the small ``bulk`` group, and the header-to-header
+    pressure drop of :class:`~t2t_mdao.components.hx.compressible.CompressibleCorePressureDrop`
+    (docs/model.md §7.11).
 
     Options
     -------
     fluids : (cold, hot) fluid names
+    physics : 'original' or 'engineering'
     fin_efficiency : 'fixed' or 'variable'
     eta_0 : float
     material : str
@@ -623,6 +688,8 @@ class HXSizing(om.Group):
 
     def initialize(self):
         self.options.declare("fluids", types=(tuple, list), desc="(cold, hot) fluid names")
+        self.options.declare("physics", default="original", values=PHYSICS,
+                             desc="the original's sizing or the engineering physics")
         self.options.declare("fin_efficiency", default="fixed", values=FIN_EFFICIENCY_MODES,
                              desc="fixed eta_0 or straight-fin efficiency")
         self.options.declare("eta_0", default=DEFAULT_ETA_0, types=float,
@@ -638,15 +705,20 @@ class HXSizing(om.Group):
         opt = self.options
         fluids = tuple(opt["fluids"])
         variable = opt["fin_efficiency"] == "variable"
-        self.add_subsystem("props_in", FluidProperties(num_nodes=None, fluids=fluids,
-                                                       properties=("rho", "cp", "k")),
-                           promotes_inputs=[("T", "T_in"), "P"],
-                           promotes_outputs=["rho", "cp", "k"])
-        self.add_subsystem("film_T", MeanFilmTemperature(),
-                           promotes_inputs=["T_in", "mdot", "cp", "Q"], promotes_outputs=["T_film"])
-        self.add_subsystem("props_film", FluidProperties(num_nodes=None, fluids=fluids,
-                                                         properties=("mu",)),
-                           promotes_inputs=[("T", "T_film"), "P"], promotes_outputs=["mu"])
+        engineering = opt["physics"] == "engineering"
+        if engineering:
+            self.add_subsystem("bulk", BulkMeanProperties(fluids=fluids), promotes=["*"])
+        else:
+            self.add_subsystem("props_in", FluidProperties(num_nodes=None, fluids=fluids,
+                                                           properties=("rho", "cp", "k")),
+                               promotes_inputs=[("T", "T_in"), "P"],
+                               promotes_outputs=["rho", "cp", "k"])
+            self.add_subsystem("film_T", MeanFilmTemperature(),
+                               promotes_inputs=["T_in", "mdot", "cp", "Q"],
+                               promotes_outputs=["T_film"])
+            self.add_subsystem("props_film", FluidProperties(num_nodes=None, fluids=fluids,
+                                                             properties=("mu",)),
+                               promotes_inputs=[("T", "T_film"), "P"], promotes_outputs=["mu"])
         self.add_subsystem("ntu", DesignPointNtu(ntu_split=opt["ntu_split"]),
                            promotes_inputs=["T_in", "mdot", "cp", "Q"], promotes_outputs=["*"])
         self.add_subsystem("geometry", PlateFinGeometry(),
@@ -661,9 +733,17 @@ class HXSizing(om.Group):
         self.add_subsystem("factors", ManglikBerglesFactors(num_nodes=None),
                            promotes_inputs=["Re", "alpha", "delta", "gamma"],
                            promotes_outputs=["f", "j"])
-        self.add_subsystem("pressure_drop", CorePressureDrop(num_nodes=None),
-                           promotes_inputs=["mdot", "rho", "f", "A_c", "D_h", "L"],
-                           promotes_outputs=["dP"])
+        if engineering:
+            gas = tuple(bool(get_fluid(name).is_gas) for name in fluids)
+            self.add_subsystem("pressure_drop", CompressibleCorePressureDrop(
+                num_nodes=None, gas_sides=gas, on_choke="flag"),
+                promotes_inputs=["mdot", ("P_in", "P"), "T_in", "T_out", "cp", "rho", "f", "Re",
+                                 "A_c", "D_h", "sigma", "L"],
+                promotes_outputs=["dP", "mach_out", "K_c", "K_e"])
+        else:
+            self.add_subsystem("pressure_drop", CorePressureDrop(num_nodes=None),
+                               promotes_inputs=["mdot", "rho", "f", "A_c", "D_h", "L"],
+                               promotes_outputs=["dP"])
         self.add_subsystem("core", CoreMassAndArea(
             material=opt["material"], include_fluid_holdup=opt["include_fluid_holdup"]),
             promotes_inputs=["A_c", "sigma", "D_h", "rho", "L"], promotes_outputs=["*"])

@@ -332,9 +332,15 @@ def _check_exchangers(data, base, where):
     h = data["hx"]
     sizing_path = resolve_path(h["sizing_case"], base, "hx.sizing_case", where)
     try:
-        points, _, _ = load_sizing_case(sizing_path)
+        points, _, settings = load_sizing_case(sizing_path)
     except UserInputError as exc:
         raise UserInputError(f"{where}hx.sizing_case: {exc}") from None
+    if settings.physics != "original":
+        # the mission's transient exchangers rate their pressure drops with the original
+        # form (docs/model.md §7.8): sizing them with another would mix two physics
+        raise UserInputError(f"{where}hx.sizing_case: hx_sizing.physics = "
+                             f"{settings.physics!r} is not allowed in a mission case yet; "
+                             f"allowed: original (the engineering physics is for t2t size-hx)")
     sizes_path = resolve_path(h["sizes"], base, "hx.sizes", where)
     try:
         read_hx_sizes(sizes_path, method=h["sizing_method"], ids=list(points))

@@ -10,16 +10,30 @@ from pathlib import Path
 from t2t_mdao.components.constants import (
     DEFAULT_DESIGN_PRESSURE,
     DEFAULT_ETA_0,
+    DEFAULT_MACH_MAX,
     DEFAULT_MATERIAL,
     MATERIALS,
 )
-from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS
+from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS, PHYSICS
 from t2t_mdao.config.casefile import Field, case_section, read_toml, resolve_path, validate
 from t2t_mdao.config.data import cases_dir, read_bounds, read_design_points
 from t2t_mdao.errors import UserInputError
 
 #: Case-file schema of the ``[hx_sizing]`` section (all optional).
+#: What the sizing does with the Manglik-Bergles data range (``MB_RANGE``): report whether
+#: each side lies inside it, or also constrain the optimizer to stay inside.
+CORRELATION_RANGE_MODES = ("report", "constrain")
+
 SIZING_SCHEMA = {
+    "physics": Field(str, "original", choices=PHYSICS,
+                     doc="original: the original's sizing (inlet properties, core friction at "
+                         "the inlet density); engineering: bulk-mean properties and the "
+                         "compressible header-to-header pressure drop (docs/model.md §7.11)"),
+    "mach_max": Field(float, DEFAULT_MACH_MAX, lo=0.05, hi=0.95,
+                      doc="largest core-outlet Mach number of a gas side (engineering physics)"),
+    "correlation_range": Field(str, "report", choices=CORRELATION_RANGE_MODES,
+                               doc="report the Manglik-Bergles range flags, or also constrain "
+                                   "alpha, delta, gamma and Re to the range"),
     "design_points": Field(str, "data/hx_design_points.csv",
                            doc="CSV of design points, relative to the case file"),
     "bounds": Field(str, "data/hx_bounds.csv", doc="CSV of bounds and start point"),
@@ -58,6 +72,9 @@ SIZING_CASE_SCHEMA = case_section(name_default="hx_sizing")
 class SizingSettings:
     """Validated settings of a sizing study (see :data:`SIZING_SCHEMA`)."""
 
+    physics: str = "original"
+    mach_max: float = DEFAULT_MACH_MAX
+    correlation_range: str = "report"
     fin_efficiency: str = "fixed"
     eta_0: float = DEFAULT_ETA_0
     material: str = DEFAULT_MATERIAL
@@ -72,12 +89,20 @@ class SizingSettings:
 
     @classmethod
     def from_section(cls, sec):
-        return cls(fin_efficiency=sec["fin_efficiency"], eta_0=sec["eta_0"],
+        return cls(physics=sec["physics"], mach_max=sec["mach_max"],
+                   correlation_range=sec["correlation_range"],
+                   fin_efficiency=sec["fin_efficiency"], eta_0=sec["eta_0"],
                    material=sec["material"], ntu_split=sec["ntu_split"],
                    include_fluid_holdup=sec["include_fluid_holdup"],
                    local_maxiter=sec["local"]["maxiter"], local_tol=sec["local"]["tol"],
                    samples=sec["global"]["samples"], starts=sec["global"]["starts"],
                    seed=sec["global"]["seed"], criterion=sec["global"]["criterion"])
+
+    def hx_options(self):
+        """Keyword options of :class:`~t2t_mdao.components.hx.sizing.HXSizing` (beside fluids)."""
+        return {"physics": self.physics, "fin_efficiency": self.fin_efficiency,
+                "eta_0": float(self.eta_0), "material": self.material,
+                "ntu_split": self.ntu_split, "include_fluid_holdup": self.include_fluid_holdup}
 
 
 def load_sizing_case(case=None):

@@ -70,10 +70,7 @@ class HXDesignBank(om.Group):
                 dpc.add_output(f"{g}_{name}", val=val, units=units,
                                desc=f"design-point {name} of HX {hx_id}")
                 self.connect(f"design_points.{g}_{name}", f"{g}.{name}")
-            self.add_subsystem(g, HXSizing(
-                fluids=dp.fluids, fin_efficiency=st.fin_efficiency, eta_0=float(st.eta_0),
-                material=st.material, ntu_split=st.ntu_split,
-                include_fluid_holdup=st.include_fluid_holdup))
+            self.add_subsystem(g, HXSizing(fluids=dp.fluids, **st.hx_options()))
             for dim in ("s", "L") + FIXED_DIMENSIONS:
                 self.connect(f"design.{g}_{dim}", f"{g}.{dim}")
         ids = list(points)

@@ -58,10 +58,24 @@ def plot_fin_efficiency_comparison(fixed, variable, path, method="global"):
     plt.close(fig)
 
 
+def outside_range(result):
+    """``['cold alpha', 'hot Re', ...]``: what of a sizing result lies outside the
+    Manglik-Bergles data range (empty for results written before the flags existed)."""
+    return [f"{side} {name}" for side, flags in result.get("correlation_range", {}).items()
+            for name, flag in flags.items() if not flag["inside"]]
+
+
+def _mach(result):
+    """Core-outlet Mach numbers of a result ('-' for a liquid side or the original physics)."""
+    vals = [result.get(f"mach_out_{side}") for side in ("cold", "hot")]
+    return " / ".join("-" if not v else f"{v:.3f}" for v in vals)
+
+
 def _table(results, caption):
     head = ("<tr><th>HX</th><th>name</th><th>method</th><th>mass kg</th><th>dP cold Pa</th>"
             "<th>dP hot Pa</th>" + "".join(f"<th>{k} cold/hot mm</th>" for k in DESIGN_KEYS)
-            + "<th>L m</th><th>evals</th><th>s</th><th>success</th></tr>")
+            + "<th>L m</th><th>Mach out cold/hot</th><th>outside the correlation range</th>"
+            "<th>evals</th><th>s</th><th>success</th></tr>")
     rows = []
     for hx_id, entry in results.items():
         for m in ("local", "global"):
@@ -74,6 +88,7 @@ def _table(results, caption):
             rows.append(f"<tr><td>{hx_id}</td><td>{html.escape(entry['name'])}</td><td>{m}</td>"
                         f"<td>{r['mass_kg']:.4f}</td><td>{r['dP_cold_Pa']:.1f}</td>"
                         f"<td>{r['dP_hot_Pa']:.1f}</td>{dims}<td>{d['L_m']:.4f}</td>"
+                        f"<td>{_mach(r)}</td><td>{html.escape(', '.join(outside_range(r)))}</td>"
                         f"<td>{r['model_evaluations']}</td><td>{r['wall_s']:.2f}</td>"
                         f"<td>{r['success']}</td></tr>")
     return f"<table><caption>{html.escape(caption)}</caption>{head}{''.join(rows)}</table>"
@@ -88,8 +103,12 @@ def write_sizing_report(out_dir):
     out_dir = Path(out_dir)
     results = json.loads((out_dir / "hx_sizing.json").read_text())
     plot_mass_comparison(results, out_dir / "hx_mass_comparison.png")
-    mode = next(iter(results.values()))["fin_efficiency"]
-    parts = [f"<h1>HX minimum-mass sizing ({html.escape(mode)} fin efficiency)</h1>",
+    first = next(iter(results.values()))
+    mode = first["fin_efficiency"]
+    physics = next((r["physics"] for r in first.values()
+                    if isinstance(r, dict) and "physics" in r), "original")
+    parts = [f"<h1>HX minimum-mass sizing ({html.escape(physics)} physics, "
+             f"{html.escape(mode)} fin efficiency)</h1>",
              '<img src="hx_mass_comparison.png" alt="mass comparison">',
              _table(results, f"Optimum designs, {mode} fin efficiency")]
     files = {m: out_dir / f"hx_sizing_{m}.json" for m in ("fixed", "variable")}

@@ -2,7 +2,10 @@
 
 Problem, per exchanger: minimize the core mass over the five fin dimensions of both sides
 and the core length (11 variables) subject to ``1 Pa <= dP <= 30 kPa`` on both sides, at the
-exchanger's design point.
+exchanger's design point; with ``physics = "engineering"`` also the core-outlet Mach number
+of each gas side below ``mach_max``, and with ``correlation_range = "constrain"`` the fin
+ratios and Reynolds numbers of both sides inside the Manglik-Bergles data range
+(:func:`sizing_constraints`).
 
 * **local**: one gradient-based optimization (SciPy SLSQP, or pyOptSparse IPOPT/SNOPT when
   installed) from the start point of the bounds table: the analogue of the original's
@@ -18,17 +21,23 @@ optimizer iterations under ``start_<k>`` / ``local`` prefixes) readable with
 ``om.CaseReader``, and writes an N2 diagram of its problem.
 """
 
+import contextlib
+import io
 import time
 
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.constants import SIDES
 from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS
+from t2t_mdao.components.hx.osf_correlations import MB_RANGE, correlation_range_flags
 from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, HXSizing
+from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.config.data import SIZING_VARIABLES, read_bounds
 from t2t_mdao.config.sizing_case import SizingSettings, load_sizing_case
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
+from t2t_mdao.post.convergence import max_violation
 from t2t_mdao.studies.drivers import make_optimizer_driver
 
 METHODS = ("local", "global")
@@ -55,10 +64,7 @@ def build_hx_sizing_problem(dp, settings=None, bounds=None, name=None):
     bounds = bounds or read_bounds()
     prob = om.Problem(name=_unique_name(name or f"hx_{dp.id}_sizing"), reports=False)
     prob.model.add_subsystem(
-        "hx", HXSizing(fluids=dp.fluids, fin_efficiency=settings.fin_efficiency,
-                       eta_0=float(settings.eta_0), material=settings.material,
-                       ntu_split=settings.ntu_split,
-                       include_fluid_holdup=settings.include_fluid_holdup),
+        "hx", HXSizing(fluids=dp.fluids, **settings.hx_options()),
         promotes=["*"])
     m = prob.model
     m.set_input_defaults("T_in", dp.T_in, units="K")
@@ -71,8 +77,28 @@ def build_hx_sizing_problem(dp, settings=None, bounds=None, name=None):
         m.set_input_defaults(var, bounds.start[var] * np.ones(shape), units=units)
         m.add_design_var(var, lower=lo, upper=hi, ref0=lo, ref=hi, units=units)
     m.add_objective("m_hx", ref=10.0)
-    m.add_constraint("dP", lower=bounds.dP[0], upper=bounds.dP[1], ref=bounds.dP[1], units="Pa")
+    for out, (lo, hi, units, idx) in sizing_constraints(dp, bounds, settings).items():
+        m.add_constraint(out, lower=lo, upper=hi, ref=hi, units=units, indices=idx)
     return prob
+
+
+def sizing_constraints(dp, bounds, settings):
+    """The constraints of one exchanger's sizing: ``{output: (lower, upper, units, indices)}``.
+
+    ``dP`` of both sides in the bounds table's window; with the engineering physics the
+    core-outlet Mach number of each gas side at most ``settings.mach_max``; with
+    ``correlation_range = "constrain"`` alpha, delta, gamma and Re of both sides inside
+    ``MB_RANGE``.
+    """
+    cons = {"dP": (bounds.dP[0], bounds.dP[1], "Pa", None)}
+    if settings.physics == "engineering":
+        gas = [i for i, name in enumerate(dp.fluids) if get_fluid(name).is_gas]
+        if gas:
+            cons["mach_out"] = (None, settings.mach_max, None, gas)
+    if settings.correlation_range == "constrain":
+        for name, (lo, hi) in MB_RANGE.items():
+            cons[name] = (lo, hi, None, None)
+    return cons
 
 
 _NAMES_USED = {}
@@ -95,10 +121,9 @@ def _get_design(prob, bounds):
             for var in SIZING_VARIABLES}
 
 
-def _violation(dP, bounds):
-    """Largest relative violation of the dP window (0 when feasible)."""
-    lo, hi = bounds.dP
-    return float(max(0.0, np.max(dP / hi - 1.0), np.max(1.0 - dP / lo)))
+def _violation(values, cons):
+    """Largest violation of the sizing constraints, relative to bounds above 1 (0 when feasible)."""
+    return max_violation(values, {n: (lo, hi, u) for n, (lo, hi, u, _) in cons.items()})
 
 
 def _design_record(design):
@@ -110,8 +135,8 @@ def _design_record(design):
     return out
 
 
-def _evaluate(prob):
-    """Run the model; return (mass, dP) or None if the model raised AnalysisError.
+def _evaluate(prob, cons):
+    """Run the model; return (mass, constraint values) or None if it raised AnalysisError.
 
     ``model.run_solve_nonlinear`` rather than ``prob.run_model``: the latter records every
     system's options in the recorder again at each call (a fifth of a 200-sample DOE's
@@ -120,7 +145,29 @@ def _evaluate(prob):
         prob.model.run_solve_nonlinear()
     except om.AnalysisError:
         return None
-    return float(prob.get_val("m_hx", units="kg")[0]), np.array(prob.get_val("dP", units="Pa"))
+    values = {}
+    for name, (_, _, units, idx) in cons.items():
+        val = np.array(prob.get_val(name, units=units), dtype=float)
+        values[name] = val if idx is None else val[idx]
+    return float(prob.get_val("m_hx", units="kg")[0]), values
+
+
+def _rating(prob, settings):
+    """What a sized design is, beyond its mass: range flags, Mach numbers, loss coefficients."""
+    vals = {name: np.array(prob.get_val(name), dtype=float) for name in MB_RANGE}
+    flags = correlation_range_flags(vals)
+    out = {"physics": settings.physics,
+           "correlation_range": {side: {name: {"value": float(vals[name][i]),
+                                               "inside": bool(flags[name][i])}
+                                        for name in MB_RANGE}
+                                 for i, side in enumerate(SIDES)},
+           "inside_correlation_range": bool(all(np.all(f) for f in flags.values()))}
+    if settings.physics == "engineering":
+        for name in ("mach_out", "K_c", "K_e", "T_out"):
+            val = np.array(prob.get_val(name), dtype=float)
+            for i, side in enumerate(SIDES):
+                out[f"{name}_{side}"] = float(val[i])
+    return out
 
 
 class _Counter:
@@ -134,19 +181,25 @@ class _Counter:
         self.gradient += int(driver.result.deriv_evals)
 
 
-def _optimize(prob, counter, prefix):
-    """Run the problem's optimizer from the current design; return (mass, dP, design, ok)."""
+def _optimize(prob, counter, prefix, cons):
+    """Run the problem's optimizer from the current design.
+
+    Returns ``(mass, constraint values, failed)``, or None if the final model run failed.
+    """
     try:
-        failed = not prob.run_driver(case_prefix=prefix).success
+        # SciPy's driver prints its verdict ("Optimization FAILED." ...) at every start that
+        # does not converge; the result records it (optimizer_converged, local_minima_kg)
+        with contextlib.redirect_stdout(io.StringIO()):
+            failed = not prob.run_driver(case_prefix=prefix).success
     except om.AnalysisError:
         failed = True
     counter.add_driver(prob.driver)
-    res = _evaluate(prob)
+    res = _evaluate(prob, cons)
     counter.model += 1
     if res is None:
         return None
-    mass, dP = res
-    return mass, dP, failed
+    mass, values = res
+    return mass, values, failed
 
 
 def _setup(prob, settings, recorder_path, n2_path):
@@ -174,26 +227,30 @@ def run_local(dp, bounds, settings, recorder_path, n2_path=None):
 
 def _run_local(dp, bounds, settings, recorder_path, n2_path, t0):
     prob = build_hx_sizing_problem(dp, settings, bounds, name=f"hx_{dp.id}_local")
+    cons = sizing_constraints(dp, bounds, settings)
     _setup(prob, settings, recorder_path, n2_path)
     counter = _Counter()
     _set_design(prob, {v: bounds.start[v] for v in SIZING_VARIABLES}, bounds)
-    res = _optimize(prob, counter, "local")
+    res = _optimize(prob, counter, "local", cons)
     if res is None:
         raise om.AnalysisError(f"hx {dp.id}: the local optimization ended in a failed model run")
-    mass, dP, failed = res
+    mass, values, failed = res
     design = _get_design(prob, bounds)
+    rating = _rating(prob, settings)
     prob.record("final")
     prob.cleanup()
-    viol = _violation(dP, bounds)
-    return _result(design, mass, dP, (not failed) and viol <= 1e-3, viol, counter, t0,
-                   extra={"optimizer_converged": not failed})
+    viol = _violation(values, cons)
+    return _result(design, mass, values, (not failed) and viol <= 1e-3, viol, counter, t0,
+                   rating, extra={"optimizer_converged": not failed})
 
 
-def _result(design, mass, dP, success, viol, counter, t0, extra=None):
+def _result(design, mass, values, success, viol, counter, t0, rating, extra=None):
+    dP = values["dP"]
     out = {"design": _design_record(design), "mass_kg": mass,
            "dP_cold_Pa": float(dP[0]), "dP_hot_Pa": float(dP[1]), "success": bool(success),
            "max_constraint_violation": viol, "model_evaluations": counter.model,
            "gradient_evaluations": counter.gradient, "wall_s": time.perf_counter() - t0}
+    out.update(rating)
     out.update(extra or {})
     return out
 
@@ -208,6 +265,7 @@ def run_global(dp, bounds, settings, recorder_path, n2_path=None, seed=None):
 
 def _run_global(dp, bounds, settings, recorder_path, n2_path, seed, t0):
     prob = build_hx_sizing_problem(dp, settings, bounds, name=f"hx_{dp.id}_global")
+    cons = sizing_constraints(dp, bounds, settings)
     _setup(prob, settings, recorder_path, n2_path)
     counter = _Counter()
     meta = {var: {"size": 1 if var == "L" else 2, "lower": bounds.lower[var],
@@ -219,13 +277,13 @@ def _run_global(dp, bounds, settings, recorder_path, n2_path, seed, t0):
     for i, case in enumerate(generator(meta)):
         design = {name: np.asarray(val, dtype=float) for name, val in case}
         _set_design(prob, design, bounds)
-        res = _evaluate(prob)
+        res = _evaluate(prob, cons)
         counter.model += 1
         if res is None:
             continue
         prob.record(f"doe_{i}")
-        mass, dP = res
-        samples.append((_violation(dP, bounds), mass, design))
+        mass, values = res
+        samples.append((_violation(values, cons), mass, design))
     if not samples:
         raise om.AnalysisError(f"hx {dp.id}: every DOE sample failed to evaluate")
     # best feasible samples first (by mass), then the least infeasible
@@ -234,25 +292,26 @@ def _run_global(dp, bounds, settings, recorder_path, n2_path, seed, t0):
     best, minima = None, []
     for k, design in enumerate(starts):
         _set_design(prob, design, bounds)
-        res = _optimize(prob, counter, f"start_{k}")
+        res = _optimize(prob, counter, f"start_{k}", cons)
         if res is None:
             continue
-        mass, dP, failed = res
-        viol = _violation(dP, bounds)
+        mass, values, failed = res
+        viol = _violation(values, cons)
         minima.append({"start": k, "mass_kg": mass, "feasible": viol <= 1e-3,
                        "converged": not failed})
         if viol <= 1e-3 and (best is None or mass < best[0]):
-            best = (mass, dP, _get_design(prob, bounds), failed)
+            best = (mass, values, _get_design(prob, bounds), failed)
     if best is None:
         raise om.AnalysisError(f"hx {dp.id}: no gradient search from the DOE reached a "
                                f"feasible design")
-    mass, dP, design, failed = best
+    mass, values, design, failed = best
     _set_design(prob, design, bounds)
-    _evaluate(prob)
+    _evaluate(prob, cons)
     counter.model += 1
+    rating = _rating(prob, settings)
     prob.record("final")
     prob.cleanup()
-    return _result(design, mass, dP, True, _violation(dP, bounds), counter, t0,
+    return _result(design, mass, values, True, _violation(values, cons), counter, t0, rating,
                    extra={"seed": seed, "doe_samples": settings.samples,
                           "feasible_samples": sum(1 for s in samples if s[0] == 0.0),
                           "starts": len(starts), "local_minima_kg": _cluster(minima)})

@@ -1,0 +1,210 @@
+"""The engineering sizing physics (``physics = "engineering"``, docs/model.md §7.11).
+
+Bulk-mean properties close the first law at the design duty; partials and totals against
+complex step and finite differences; and the shipped engineering optima
+(``cases/data/hx_sizes_global_engineering.json``) pass an independent rating: textbook
+formulas evaluated here (enthalpy-based outlet temperatures, straight-fin efficiency,
+counter-flow effectiveness, a direct integration of the gas momentum equation), every duty
+within 1 %, every side within its dP limit and every gas side below choking.
+"""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import openmdao.api as om
+import pytest
+from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from t2t_mdao.components.constants import MATERIALS, R_AIR
+from t2t_mdao.components.hx.compressible import loss_coefficients
+from t2t_mdao.components.hx.osf_correlations import manglik_bergles
+from t2t_mdao.components.hx.sizing import HXSizing
+from t2t_mdao.components.properties.fluids import get_fluid
+from t2t_mdao.components.properties.media import get_medium
+from t2t_mdao.config.data import SIZING_VARIABLES, cases_dir
+from t2t_mdao.config.sizing_case import load_sizing_case
+from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, sizing_constraints
+from t2t_mdao.studies.hx_transient import _design_from_record
+
+ENGINEERING_CASE = cases_dir() / "hx_sizing_engineering.toml"
+ENGINEERING_SIZES = cases_dir() / "data" / "hx_sizes_global_engineering.json"
+SIGN = np.array([1.0, -1.0])  # the cold side heats, the hot side cools
+
+
+def _component_problem(hx_id, fin_efficiency="variable"):
+    points, _, _ = load_sizing_case(ENGINEERING_CASE)
+    dp = points[hx_id]
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("hx", HXSizing(fluids=dp.fluids, physics="engineering",
+                                            fin_efficiency=fin_efficiency), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    for name, val in (("T_in", dp.T_in), ("mdot", dp.mdot), ("Q", dp.Q), ("P", dp.P)):
+        prob.set_val(name, val)
+    geom = dict(s=[1.1, 1.6], h=[7.0, 4.0], l=[4.0, 3.0], t_f=[0.2, 0.15], t=[1.0, 2.0])
+    for name, val in geom.items():
+        prob.set_val(name, val, units="mm")
+    prob.set_val("L", 0.2)
+    prob.run_model()
+    return prob, dp
+
+
+@pytest.mark.parametrize("hx_id", ["1", "4", "5", "6"])
+def test_bulk_mean_properties_close_the_first_law_at_the_design_duty(hx_id):
+    # mdot (h(T_out) - h(T_in)) = Q on both sides: exact (1e-10) for the liquids, whose c_p
+    # is linear in T so that c_p at the mean is the mean c_p; within 5e-5 for air, whose
+    # NASA-polynomial c_p is curved: c_p at the mean differs from the mean c_p by
+    # c_p'' dT**2 / 24, about 2e-5 of it over the 24-40 K rises of HX 1 and 5
+    prob, dp = _component_problem(hx_id)
+    T_out = prob.get_val("T_out")
+    assert np.allclose(prob.get_val("T_film"), 0.5 * (dp.T_in + T_out), rtol=1e-14)
+    for side, fluid in enumerate(dp.fluids):
+        medium = get_medium(fluid)
+        heat = SIGN[side] * dp.mdot[side] * (medium.h(T_out[side])[0]
+                                             - medium.h(dp.T_in[side])[0])
+        assert heat == pytest.approx(dp.Q, rel=5e-5 if fluid == "air" else 1e-10)
+
+
+@pytest.mark.parametrize("hx_id", ["1", "2", "4"])
+def test_engineering_sizing_partials(hx_id):
+    prob, _ = _component_problem(hx_id)
+    data = prob.check_partials(method="cs", out_stream=None)
+    assert_check_partials(data, atol=1e-9, rtol=1e-8)
+
+
+def _sized(hx_id, settings=None):
+    """The engineering sizing problem of ``hx_id`` at its shipped global optimum."""
+    points, bounds, default = load_sizing_case(ENGINEERING_CASE)
+    settings = settings or default
+    dp = points[hx_id]
+    record = json.loads(ENGINEERING_SIZES.read_text())[hx_id]["global"]
+    prob = build_hx_sizing_problem(dp, settings, bounds, name=f"hx_{hx_id}_rating")
+    prob.setup(force_alloc_complex=True)
+    design = _design_from_record(record["design"], bounds)
+    for var in SIZING_VARIABLES:
+        prob.set_val(var, design[var], units=bounds.units[var])
+    prob.run_model()
+    return prob, dp, record, settings
+
+
+@pytest.mark.parametrize("hx_id", ["1", "2", "4"])
+def test_engineering_sizing_totals_against_finite_differences(hx_id):
+    # objective and constraints (mass, dP, outlet Mach) w.r.t. the 11 design variables; the
+    # bulk-mean Newton solve is inside. Central differences of step 1e-6 (relative, in the
+    # scaled design variables) are good to about 1e-6 here
+    prob, _, _, _ = _sized(hx_id)
+    data = prob.check_totals(method="fd", form="central", step=1e-6, step_calc="rel_avg",
+                             out_stream=None)
+    assert_check_totals(data, atol=1e-6, rtol=2e-5)
+
+
+def _straight_fin_eta0(h, k_fin, t_f, b, phi_fin):
+    m = np.sqrt(2.0 * h / (k_fin * t_f))
+    x = 0.5 * m * b
+    return 1.0 - phi_fin * (1.0 - np.tanh(x) / x)
+
+
+def _counterflow_eps(ntu, cr):
+    e = np.exp(-ntu * (1.0 - cr))
+    return (1.0 - e) / (1.0 - cr * e) if abs(1.0 - cr) > 1e-9 else ntu / (1.0 + ntu)
+
+
+def _gas_drop(p_in, T0_in, T0_out, G, phi, Kc, Ke, sigma, cp):
+    """Entrance + core + exit of a gas side by direct integration of the momentum equation.
+
+    ``dp + G**2 dv = -(phi/2) G**2 v dx`` (x from 0 to 1), ``v = R T / p`` with the static
+    temperature from the local stagnation temperature (linear in x) and velocity.
+    Returns (dP, outlet Mach number).
+    """
+    def T_static(p, T0):
+        c = G**2 * R_AIR**2 / (2.0 * cp * p**2)
+        return 2.0 * T0 / (1.0 + np.sqrt(1.0 + 4.0 * c * T0))
+
+    def v(p, x):
+        return R_AIR * T_static(p, T0_in + x * (T0_out - T0_in)) / p
+
+    def rhs(x, y):
+        p, hp, hx = y[0], 1e-4 * y[0], 1e-6
+        dv_dp = (v(p + hp, x) - v(p - hp, x)) / (2.0 * hp)
+        dv_dx = (v(p, x + hx) - v(p, x - hx)) / (2.0 * hx)
+        return [-(G**2 * dv_dx + 0.5 * phi * G**2 * v(p, x)) / (1.0 + G**2 * dv_dp)]
+
+    p1 = p_in - G**2 * R_AIR * T0_in / (2.0 * p_in) * (1.0 - sigma**2 + Kc)
+    p2 = solve_ivp(rhs, (0.0, 1.0), [p1], rtol=1e-10, atol=1e-6).y[0, -1]
+    T2 = T_static(p2, T0_out)
+    p_out = p2 + G**2 * R_AIR * T2 / (2.0 * p2) * (1.0 - sigma**2 - Ke)
+    gamma = cp / (cp - R_AIR)
+    return p_in - p_out, G * np.sqrt(R_AIR * T2 / gamma) / p2
+
+
+@pytest.mark.parametrize("hx_id", ["1", "2", "3", "4", "5", "6"])
+def test_the_engineering_optima_pass_an_independent_rating(hx_id):
+    prob, dp, record, settings = _sized(hx_id)
+    # the shipped record is what this model gives at that design
+    assert prob.get_val("m_hx")[0] == pytest.approx(record["mass_kg"], rel=1e-9)
+    units = {"A_c": "m**2", "A_s": "m**2", "D_h": "m", "b": "m", "t_f": "m", "L": "m"}
+    g = {k: np.asarray(prob.get_val(k, units=units.get(k)), dtype=float) for k in
+         ("A_c", "D_h", "A_s", "alpha", "delta", "gamma", "b", "t_f", "phi_fin", "sigma", "L")}
+    # outlet temperatures from the enthalpy balance, properties at the bulk mean
+    T_out = np.array([brentq(lambda T, i=i, f=f: SIGN[i] * dp.mdot[i] * (
+        get_medium(f).h(T)[0] - get_medium(f).h(dp.T_in[i])[0]) - dp.Q, 150.0, 450.0,
+        xtol=1e-12)
+        for i, f in enumerate(dp.fluids)])
+    T_m = 0.5 * (dp.T_in + T_out)
+    props = {name: np.array([getattr(get_fluid(f), name)(T_m[i], dp.P[i])[0]
+                             for i, f in enumerate(dp.fluids)])
+             for name in ("rho", "cp", "k", "mu")}
+    G = dp.mdot / g["A_c"]
+    Re = G * g["D_h"] / props["mu"]
+    f, j, _, _ = manglik_bergles(Re, g["alpha"], g["delta"], g["gamma"])
+    Pr = props["cp"] * props["mu"] / props["k"]
+    h = j * G * props["cp"] * Pr ** (-2.0 / 3.0)
+    eta0 = _straight_fin_eta0(h, MATERIALS[settings.material]["k"], g["t_f"], g["b"],
+                              g["phi_fin"])
+    UA = 1.0 / np.sum(1.0 / (eta0 * h * g["A_s"]))
+    C = dp.mdot * props["cp"]
+    q_rated = _counterflow_eps(UA / C.min(), C.min() / C.max()) * C.min() * (
+        dp.T_in[1] - dp.T_in[0])
+    assert q_rated == pytest.approx(dp.Q, rel=1e-2)
+    phi = 4.0 * f * g["L"][0] / g["D_h"]
+    Kc, Ke, _, _ = loss_coefficients(g["sigma"], Re)
+    for i, fluid in enumerate(dp.fluids):
+        if get_fluid(fluid).is_gas:
+            dP, mach = _gas_drop(dp.P[i], dp.T_in[i], T_out[i], G[i], phi[i], Kc[i], Ke[i],
+                                 g["sigma"][i], props["cp"][i])
+            # below choking with the design margin (the march is within 0.5 % of the
+            # integration, so the limit holds to that tolerance)
+            assert mach <= settings.mach_max * 1.005 < 1.0
+        else:
+            dP = G[i] ** 2 / (2.0 * props["rho"][i]) * (Kc[i] + phi[i] + Ke[i])
+        assert dP == pytest.approx(prob.get_val("dP")[i], rel=5e-3)
+        assert dP <= 30.0e3 * 1.005
+
+
+def test_an_engineering_mission_sizing_case_is_refused_in_a_mission():
+    # a mission sized with the engineering physics would rate its pressure drops with the
+    # original form: the case loader names the field (the CLI's bad-input probes check
+    # the exit code and the one-line message)
+    from t2t_mdao.config.mission_case import _check_exchangers
+    from t2t_mdao.errors import UserInputError
+
+    data = {"hx": {"sizing_case": str(ENGINEERING_CASE), "sizes": "data/hx_sizes_global.json",
+                   "sizing_method": "global"}, "thermal": {"models": {}}}
+    with pytest.raises(UserInputError, match="hx_sizing.physics"):
+        _check_exchangers(data, cases_dir(), "case: ")
+
+
+def test_correlation_range_and_mach_constraints_are_declared_where_they_apply():
+    points, bounds, settings = load_sizing_case(ENGINEERING_CASE)
+    cons = sizing_constraints(points["4"], bounds, replace(settings, correlation_range="constrain"))
+    assert set(cons) == {"dP", "alpha", "delta", "gamma", "Re"}  # PAO/JP-8: no gas side
+    assert cons["Re"][:2] == (120.0, 1.0e4)
+    cons = sizing_constraints(points["2"], bounds, settings)
+    assert set(cons) == {"dP", "mach_out"} and cons["mach_out"][1:] == (0.5, None, [0, 1])
+    assert list(sizing_constraints(points["1"], bounds, settings)["mach_out"][3]) == [0]
+    prob = build_hx_sizing_problem(points["1"], settings, bounds)
+    prob.setup()
+    prob.final_setup()
+    assert set(prob.model.get_constraints()) == {"dP", "mach_out"}
