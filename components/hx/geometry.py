@@ -24,6 +24,26 @@ DESIGN_RANGES = {"s": (0.1, 20.0), "h": (0.5, 50.0), "l": (0.5, 100.0), "t_f": (
                  "t": (0.1, 25.0), "L": (0.005, 5.0)}
 
 
+def surface_efficiency(u, phi_fin):
+    """Overall surface efficiency of a straight fin and its derivatives (docs/model.md §7.5).
+
+    ``eta_f = tanh(u)/u`` with the fin parameter ``u = m b/2``, ``m = sqrt(2 h / (k t_f))``;
+    ``eta_0 = 1 - phi_fin (1 - eta_f)``.
+
+    Returns
+    -------
+    eta0 : array
+    dlneta0_dlnu : array
+        ``d ln eta_0 / d ln u``.
+    dlneta0_dphi : array
+        ``d ln eta_0 / d phi_fin``.
+    """
+    th = np.tanh(u)
+    eta_f = th / u
+    eta0 = 1.0 - phi_fin * (1.0 - eta_f)
+    return eta0, phi_fin * ((1.0 - th**2) - eta_f) / eta0, -(1.0 - eta_f) / eta0
+
+
 class PlateFinGeometry(om.ExplicitComponent):
     """Derived geometry of the offset-strip-fin passages of every side of an exchanger.
 

@@ -28,8 +28,9 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD
 from t2t_mdao.components.hx.compressible import CompressibleCorePressureDrop
-from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS, PlateFinGeometry
+from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS, PlateFinGeometry, surface_efficiency
 from t2t_mdao.components.hx.osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
+from t2t_mdao.components.hx.stack import DEFAULT_LAYER_PATTERN, StackedCore
 from t2t_mdao.components.properties.fluids import FluidProperties, get_fluid
 
 #: Sign of the temperature change of each side along the flow: cold heats, hot cools.
@@ -151,6 +152,8 @@ class DesignPointNtu(om.ExplicitComponent):
     C : (2,), W/K
     c_ratio, eps, NTU : scalar, dimensionless
     ntu_side : (2,), dimensionless
+    UA_required : scalar, W/K
+        ``Ntu C_min``: the overall conductance the duty demands.
     """
 
     def initialize(self):
@@ -168,6 +171,8 @@ class DesignPointNtu(om.ExplicitComponent):
         self.add_output("NTU", val=1.0, desc="required overall number of transfer units")
         self.add_output("ntu_side", val=[2.0, 2.0],
                         desc="required (eta_0 h A)/C of each side")
+        self.add_output("UA_required", val=1000.0, units="W/K",
+                        desc="overall conductance the duty demands, Ntu C_min")
         ar = np.arange(2)
         self.declare_partials("C", ["mdot", "cp"], rows=ar, cols=ar)
         for out in ("c_ratio", "eps", "NTU"):
@@ -176,6 +181,7 @@ class DesignPointNtu(om.ExplicitComponent):
             self.declare_partials(out, ["T_in", "Q"])
         self.declare_partials("ntu_side", ["mdot", "cp", "T_in"])
         self.declare_partials("ntu_side", "Q")
+        self.declare_partials("UA_required", ["mdot", "cp", "T_in", "Q"])
 
     def _evaluate(self, inputs):
         C = inputs["mdot"] * inputs["cp"]
@@ -202,6 +208,7 @@ class DesignPointNtu(om.ExplicitComponent):
         outputs["eps"] = eps
         outputs["NTU"] = ntu
         outputs["ntu_side"] = 2.0 * ntu * self._side_factor(C, i_min)
+        outputs["UA_required"] = ntu * C[i_min]
 
     def _side_factor(self, C, i_min):
         if self.options["ntu_split"] == "equal_ntu":
@@ -242,6 +249,12 @@ class DesignPointNtu(om.ExplicitComponent):
         partials["ntu_side", "cp"] = dside_dC * mdot
         partials["ntu_side", "T_in"] = 2.0 * np.outer(fac, dntu_deps * deps_dT)
         partials["ntu_side", "Q"] = 2.0 * fac * dntu_deps * deps_dQ
+        dUA_dC = C[i_min] * dntu_dC
+        dUA_dC[i_min] += ntu
+        partials["UA_required", "mdot"] = dUA_dC * cp
+        partials["UA_required", "cp"] = dUA_dC * mdot
+        partials["UA_required", "T_in"] = C[i_min] * dntu_deps * deps_dT
+        partials["UA_required", "Q"] = C[i_min] * dntu_deps * deps_dQ
 
 
 class FlowAreaSizing(om.ExplicitComponent):
@@ -349,13 +362,7 @@ class FlowAreaSizing(om.ExplicitComponent):
         if self._variable:
             lnu = lg["b"] - np.log(2.0) + 0.5 * (np.log(2.0) + lnh - np.log(self.options["k_metal"])
                                                  - lg["t_f"])
-            u = np.exp(lnu)
-            th = np.tanh(u)
-            eta_f = th / u
-            eta0 = 1.0 - phi * (1.0 - eta_f)
-            deta_f_dlnu = (1.0 - th**2) - th / u
-            E = phi * deta_f_dlnu / eta0  # d ln eta_0 / d ln u
-            dlneta0_dphi = -(1.0 - eta_f) / eta0
+            eta0, E, dlneta0_dphi = surface_efficiency(np.exp(lnu), phi)
         else:
             eta0 = self.options["eta_0"] * np.ones_like(x)
             E = 0.0 * x
@@ -666,14 +673,17 @@ class HXSizing(om.Group):
     Promoted inputs: ``T_in``, ``mdot``, ``P`` (2,) and ``Q`` (the design point); ``s``,
     ``h``, ``l``, ``t_f``, ``t`` (2,) and ``L`` (the geometry, m). Promoted outputs include
     ``dP``, ``m_hx``, ``A_c``, ``A_s``, ``Re``, ``eps``, ``NTU`` and the geometry ratios;
-    with ``physics='engineering'`` also ``T_out``, ``mach_out``, ``K_c`` and ``K_e``.
+    with ``physics='engineering'`` also ``T_out``, ``mach_out``, ``K_c``, ``K_e``, ``UA``,
+    ``R_wall`` and the stack's width-cells product ``X``.
 
     ``physics='original'``: properties at the inlet, viscosity at the mean film temperature,
-    core friction at the inlet density (docs/model.md §7.4). ``physics='engineering'``:
-    the properties at the bulk-mean temperature, solved together with the outlet
-    temperatures by a Newton solver on the small ``bulk`` group, and the header-to-header
-    pressure drop of :class:`~t2t_mdao.components.hx.compressible.CompressibleCorePressureDrop`
-    (docs/model.md §7.11).
+    each side's flow area sized on its own, core friction at the inlet density
+    (docs/model.md §7.4). ``physics='engineering'`` (docs/model.md §7.11): the properties at
+    the bulk-mean temperature, solved together with the outlet temperatures by a Newton
+    solver on the small ``bulk`` group; one buildable stack of both sides' layers with the
+    plates' conduction resistance (:class:`~t2t_mdao.components.hx.stack.StackedCore`); the
+    header-to-header pressure drop of
+    :class:`~t2t_mdao.components.hx.compressible.CompressibleCorePressureDrop`.
 
     Options
     -------
@@ -683,7 +693,11 @@ class HXSizing(om.Group):
     eta_0 : float
     material : str
     ntu_split : 'equal_resistance' or 'equal_ntu'
+        How the original physics splits the transfer units (the engineering physics sizes
+        one stack, whose split follows from its geometry).
     include_fluid_holdup : bool
+    layer_pattern : (int, int)
+        Cold and hot layers per repeating cell of the engineering physics' stack.
     """
 
     def initialize(self):
@@ -700,6 +714,8 @@ class HXSizing(om.Group):
                              desc="split of the overall Ntu between the sides")
         self.options.declare("include_fluid_holdup", default=False, types=bool,
                              desc="count the fluid hold-up in m_hx")
+        self.options.declare("layer_pattern", default=DEFAULT_LAYER_PATTERN, types=tuple,
+                             desc="cold and hot layers per cell of the stack (engineering)")
 
     def setup(self):
         opt = self.options
@@ -723,13 +739,19 @@ class HXSizing(om.Group):
                            promotes_inputs=["T_in", "mdot", "cp", "Q"], promotes_outputs=["*"])
         self.add_subsystem("geometry", PlateFinGeometry(),
                            promotes_inputs=list(FIN_DIMENSIONS), promotes_outputs=["*"])
-        flow_in = ["mdot", "mu", "cp", "k", "D_h", "alpha", "delta", "gamma", "ntu_side", "L"]
-        if variable:
-            flow_in += ["b", "t_f", "phi_fin"]
-        self.add_subsystem("flow_area", FlowAreaSizing(
-            fin_efficiency=opt["fin_efficiency"], eta_0=float(opt["eta_0"]),
-            k_metal=MATERIALS[opt["material"]]["k"]),
-            promotes_inputs=flow_in, promotes_outputs=["*"])
+        k_metal = MATERIALS[opt["material"]]["k"]
+        if engineering:
+            self.add_subsystem("stack", StackedCore(
+                layer_pattern=tuple(opt["layer_pattern"]), fin_efficiency=opt["fin_efficiency"],
+                eta_0=float(opt["eta_0"]), k_metal=k_metal), promotes=["*"])
+        else:
+            flow_in = ["mdot", "mu", "cp", "k", "D_h", "alpha", "delta", "gamma", "ntu_side",
+                       "L"]
+            if variable:
+                flow_in += ["b", "t_f", "phi_fin"]
+            self.add_subsystem("flow_area", FlowAreaSizing(
+                fin_efficiency=opt["fin_efficiency"], eta_0=float(opt["eta_0"]),
+                k_metal=k_metal), promotes_inputs=flow_in, promotes_outputs=["*"])
         self.add_subsystem("factors", ManglikBerglesFactors(num_nodes=None),
                            promotes_inputs=["Re", "alpha", "delta", "gamma"],
                            promotes_outputs=["f", "j"])

@@ -15,6 +15,7 @@ from t2t_mdao.components.constants import (
     MATERIALS,
 )
 from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS, PHYSICS
+from t2t_mdao.components.hx.stack import DEFAULT_LAYER_PATTERN
 from t2t_mdao.config.casefile import Field, case_section, read_toml, resolve_path, validate
 from t2t_mdao.config.data import cases_dir, read_bounds, read_design_points
 from t2t_mdao.errors import UserInputError
@@ -31,6 +32,9 @@ SIZING_SCHEMA = {
                          "compressible header-to-header pressure drop (docs/model.md §7.11)"),
     "mach_max": Field(float, DEFAULT_MACH_MAX, lo=0.05, hi=0.95,
                       doc="largest core-outlet Mach number of a gas side (engineering physics)"),
+    "layer_pattern": Field(list, list(DEFAULT_LAYER_PATTERN), length=2, item=int, lo=1, hi=10,
+                           doc="cold and hot layers per repeating cell of the engineering "
+                               "physics' stack ([1, 1] alternating, [2, 1] two cold per hot)"),
     "correlation_range": Field(str, "report", choices=CORRELATION_RANGE_MODES,
                                doc="report the Manglik-Bergles range flags, or also constrain "
                                    "alpha, delta, gamma and Re to the range"),
@@ -74,6 +78,7 @@ class SizingSettings:
 
     physics: str = "original"
     mach_max: float = DEFAULT_MACH_MAX
+    layer_pattern: tuple = DEFAULT_LAYER_PATTERN
     correlation_range: str = "report"
     fin_efficiency: str = "fixed"
     eta_0: float = DEFAULT_ETA_0
@@ -90,6 +95,7 @@ class SizingSettings:
     @classmethod
     def from_section(cls, sec):
         return cls(physics=sec["physics"], mach_max=sec["mach_max"],
+                   layer_pattern=tuple(int(p) for p in sec["layer_pattern"]),
                    correlation_range=sec["correlation_range"],
                    fin_efficiency=sec["fin_efficiency"], eta_0=sec["eta_0"],
                    material=sec["material"], ntu_split=sec["ntu_split"],
@@ -102,7 +108,8 @@ class SizingSettings:
         """Keyword options of :class:`~t2t_mdao.components.hx.sizing.HXSizing` (beside fluids)."""
         return {"physics": self.physics, "fin_efficiency": self.fin_efficiency,
                 "eta_0": float(self.eta_0), "material": self.material,
-                "ntu_split": self.ntu_split, "include_fluid_holdup": self.include_fluid_holdup}
+                "ntu_split": self.ntu_split, "include_fluid_holdup": self.include_fluid_holdup,
+                "layer_pattern": tuple(self.layer_pattern)}
 
 
 def load_sizing_case(case=None):

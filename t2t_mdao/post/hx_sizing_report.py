@@ -71,10 +71,20 @@ def _mach(result):
     return " / ".join("-" if not v else f"{v:.3f}" for v in vals)
 
 
+def _core(result):
+    """``W x H x L`` (mm) and layer counts of a stacked core ('-' without one)."""
+    c = result.get("core")
+    if not c:
+        return "-"
+    return (f"{1e3 * c['width_m']:.0f} x {1e3 * c['height_m']:.0f} x {1e3 * c['length_m']:.0f}, "
+            f"{c['layers_cold']}/{c['layers_hot']}")
+
+
 def _table(results, caption):
     head = ("<tr><th>HX</th><th>name</th><th>method</th><th>mass kg</th><th>dP cold Pa</th>"
             "<th>dP hot Pa</th>" + "".join(f"<th>{k} cold/hot mm</th>" for k in DESIGN_KEYS)
-            + "<th>L m</th><th>Mach out cold/hot</th><th>outside the correlation range</th>"
+            + "<th>L m</th><th>core W x H x L mm, layers cold/hot</th>"
+            "<th>Mach out cold/hot</th><th>outside the correlation range</th>"
             "<th>evals</th><th>s</th><th>success</th></tr>")
     rows = []
     for hx_id, entry in results.items():
@@ -88,7 +98,8 @@ def _table(results, caption):
             rows.append(f"<tr><td>{hx_id}</td><td>{html.escape(entry['name'])}</td><td>{m}</td>"
                         f"<td>{r['mass_kg']:.4f}</td><td>{r['dP_cold_Pa']:.1f}</td>"
                         f"<td>{r['dP_hot_Pa']:.1f}</td>{dims}<td>{d['L_m']:.4f}</td>"
-                        f"<td>{_mach(r)}</td><td>{html.escape(', '.join(outside_range(r)))}</td>"
+                        f"<td>{_core(r)}</td><td>{_mach(r)}</td>"
+                        f"<td>{html.escape(', '.join(outside_range(r)))}</td>"
                         f"<td>{r['model_evaluations']}</td><td>{r['wall_s']:.2f}</td>"
                         f"<td>{r['success']}</td></tr>")
     return f"<table><caption>{html.escape(caption)}</caption>{head}{''.join(rows)}</table>"

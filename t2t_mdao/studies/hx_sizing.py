@@ -167,7 +167,33 @@ def _rating(prob, settings):
             val = np.array(prob.get_val(name), dtype=float)
             for i, side in enumerate(SIDES):
                 out[f"{name}_{side}"] = float(val[i])
+        out["core"] = core_dimensions(prob, settings.layer_pattern)
     return out
+
+
+def core_dimensions(prob, layer_pattern):
+    """Frontal dimensions and layer counts of a sized stack (engineering physics).
+
+    The stack fixes the width-cells product ``X = N W``; the block is given the most nearly
+    square face that has a whole number ``N`` of cells: ``N = round(sqrt(X / pitch))``
+    (at least 1) with the cell ``pitch = sum p (b + t)``, ``W = X / N``, ``H = N pitch``.
+
+    Returns
+    -------
+    dict
+        ``width_m``, ``height_m``, ``length_m``, ``cells``, ``layers_cold``, ``layers_hot``,
+        ``layer_pattern``, ``wall_resistance_share`` (of the overall ``1/UA``).
+    """
+    p = np.array(layer_pattern, dtype=float)
+    X = float(prob.get_val("X", units="m")[0])
+    pitch = float(np.sum(p * (np.asarray(prob.get_val("b", units="m"))
+                              + np.asarray(prob.get_val("t", units="m")))))
+    cells = max(1, int(round(np.sqrt(X / pitch))))
+    return {"width_m": X / cells, "height_m": cells * pitch,
+            "length_m": float(prob.get_val("L", units="m")[0]), "cells": cells,
+            "layers_cold": int(cells * p[0]), "layers_hot": int(cells * p[1]),
+            "layer_pattern": [int(v) for v in p],
+            "wall_resistance_share": float(prob.get_val("R_wall")[0] * prob.get_val("UA")[0])}
 
 
 class _Counter:

@@ -3,9 +3,10 @@
 Bulk-mean properties close the first law at the design duty; partials and totals against
 complex step and finite differences; and the shipped engineering optima
 (``cases/data/hx_sizes_global_engineering.json``) pass an independent rating: textbook
-formulas evaluated here (enthalpy-based outlet temperatures, straight-fin efficiency,
-counter-flow effectiveness, a direct integration of the gas momentum equation), every duty
-within 1 %, every side within its dP limit and every gas side below choking.
+formulas evaluated here (enthalpy-based outlet temperatures, straight-fin efficiency, the
+plates' conduction resistance, counter-flow effectiveness, a direct integration of the gas
+momentum equation), every duty within 1 %, every side within its dP limit and every gas side
+below choking.
 """
 
 import json
@@ -163,7 +164,17 @@ def test_the_engineering_optima_pass_an_independent_rating(hx_id):
     h = j * G * props["cp"] * Pr ** (-2.0 / 3.0)
     eta0 = _straight_fin_eta0(h, MATERIALS[settings.material]["k"], g["t_f"], g["b"],
                               g["phi_fin"])
-    UA = 1.0 / np.sum(1.0 / (eta0 * h * g["A_s"]))
+    # one stack: each side's free-flow area is its layers' share of the block
+    pattern = np.array(settings.layer_pattern)
+    pitch_open = pattern * prob.get_val("h", units="m") * prob.get_val("s", units="m") / (
+        prob.get_val("s", units="m") + g["t_f"])
+    assert np.allclose(g["A_c"] / pitch_open, prob.get_val("X", units="m")[0], rtol=1e-12)
+    # the films and the parting plates in series; the plates between the two streams are
+    # two per layer of the minority side, of the stack's width and length
+    k_plate = MATERIALS[settings.material]["k"]
+    A_wall = 2.0 * min(settings.layer_pattern) * prob.get_val("X", units="m")[0] * g["L"][0]
+    t_plate = np.mean(prob.get_val("t", units="m"))
+    UA = 1.0 / (np.sum(1.0 / (eta0 * h * g["A_s"])) + t_plate / (k_plate * A_wall))
     C = dp.mdot * props["cp"]
     q_rated = _counterflow_eps(UA / C.min(), C.min() / C.max()) * C.min() * (
         dp.T_in[1] - dp.T_in[0])
@@ -208,3 +219,39 @@ def test_correlation_range_and_mach_constraints_are_declared_where_they_apply():
     prob.setup()
     prob.final_setup()
     assert set(prob.model.get_constraints()) == {"dP", "mach_out"}
+
+
+@pytest.mark.parametrize("pattern", [(1, 1), (2, 1)])
+def test_the_stack_is_one_buildable_block_that_delivers_the_duty(pattern):
+    points, _, _ = load_sizing_case(ENGINEERING_CASE)
+    dp = points["1"]
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("hx", HXSizing(fluids=dp.fluids, physics="engineering",
+                                            fin_efficiency="variable", layer_pattern=pattern,
+                                            material="stainless_316"), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    for name, val in (("T_in", dp.T_in), ("mdot", dp.mdot), ("Q", dp.Q), ("P", dp.P)):
+        prob.set_val(name, val)
+    geom = dict(s=[1.1, 1.6], h=[7.0, 4.0], l=[4.0, 3.0], t_f=[0.2, 0.15], t=[1.0, 2.0])
+    for name, val in geom.items():
+        prob.set_val(name, val, units="mm")
+    prob.set_val("L", 0.2)
+    prob.run_model()
+    # both sides' free-flow areas come from one block: p X h s / (s + t_f) on each side
+    X = prob.get_val("X", units="m")[0]
+    s, h, tf = (np.array(geom[k]) * 1e-3 for k in ("s", "h", "t_f"))
+    assert np.allclose(prob.get_val("A_c", units="m**2"), np.array(pattern) * X * h * s / (s + tf),
+                       rtol=1e-13)
+    # and its frontal areas are those of one stack of p_c cold and p_h hot layers per cell
+    pitch = np.array(pattern) * (h + tf + np.array(geom["t"]) * 1e-3)
+    assert np.allclose(prob.get_val("A_frontal", units="m**2"), X * pitch, rtol=1e-13)
+    # films and plates in series deliver the duty's conductance, to the Newton tolerance
+    R = 1.0 / prob.get_val("eta_hA")
+    UA = 1.0 / (np.sum(R) + prob.get_val("R_wall")[0])
+    assert UA == pytest.approx(prob.get_val("NTU")[0] * prob.get_val("C").min(), rel=1e-11)
+    # stainless plates: the wall is a resistance worth counting (t / (k A_wall))
+    A_wall = 2.0 * min(pattern) * X * 0.2
+    assert prob.get_val("R_wall")[0] == pytest.approx(1.5e-3 / (16.3 * A_wall), rel=1e-12)
+    assert 0.005 < prob.get_val("R_wall")[0] * UA < 0.5
+    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-9,
+                          rtol=1e-8)
