@@ -91,6 +91,20 @@ def test_size_one_exchanger(tmp_path):
     assert (out / "report.html").is_file()
 
 
+def test_compare_hx_physics(tmp_path):
+    out = tmp_path / "out"
+    stdout = run_example("compare_hx_physics", "--out", out, cwd=tmp_path / "cwd")
+    # the original optima of HX 2 and 3 cannot pass their cooling air (issue 14's rating);
+    # every engineering optimum keeps its gas sides at or below the Mach limit of 0.5, and
+    # pays for it in mass
+    assert printed(stdout, "original_choked") == 2
+    assert printed(stdout, "engineering_mach_max") <= 0.5 + 1e-6
+    assert printed(stdout, "engineering_mass_kg") > printed(stdout, "original_mass_kg")
+    rows = json.loads((out / "hx_physics.json").read_text())
+    assert [r["id"] for r in rows] == ["1", "2", "3", "4", "5", "6"]
+    assert rows[1]["original"]["dP_rated_Pa"][0] is None  # choked
+
+
 @pytest.fixture(scope="module")
 def mission_run(tmp_path_factory):
     """``examples/run_mission.py``: its output folder and stdout."""
