@@ -24,6 +24,11 @@ DESIGN_RANGES = {"s": (0.1, 20.0), "h": (0.5, 50.0), "l": (0.5, 100.0), "t_f": (
                  "t": (0.1, 25.0), "L": (0.005, 5.0)}
 
 
+#: ``fixed``: a constant overall surface efficiency ``eta_0``; ``variable``: the straight-fin
+#: efficiency from the film coefficient (:func:`surface_efficiency`, docs/model.md §7.5).
+FIN_EFFICIENCY_MODES = ("fixed", "variable")
+
+
 def surface_efficiency(u, phi_fin):
     """Overall surface efficiency of a straight fin and its derivatives (docs/model.md §7.5).
 

@@ -31,6 +31,24 @@ STATIC_INPUTS = {  # defaults: the globally sized HX 1 (PAO-air) at its design p
     "m_metal": ((1,), "kg", [20.6], "metal mass of the core"),
     "m_fluid": ((2,), "kg", [0.0268, 9.39], "fluid hold-up of each side in the core"),
 }
+#: Static inputs of the variable fin efficiency (``fin_efficiency = "variable"``, docs/model.md
+#: §7.5), read instead of ``eta_0``; defaults: the globally sized HX 1 as above.
+FIN_STATIC_INPUTS = {
+    "b": ((2,), "m", [10.7e-3, 10.7e-3], "plate gap of each side"),
+    "t_f": ((2,), "m", [1.0e-4, 1.0e-4], "fin thickness of each side"),
+    "phi_fin": ((2,), None, [0.928, 0.929], "fin share of the heat-transfer area of each side"),
+}
+
+
+def static_input_table(fin_efficiency="fixed"):
+    """The static inputs of a multi-node model: :data:`STATIC_INPUTS`, with the variable fin
+    efficiency ``FIN_STATIC_INPUTS`` in place of ``eta_0``."""
+    if fin_efficiency == "variable":
+        table = {k: v for k, v in STATIC_INPUTS.items() if k != "eta_0"}
+        return {**table, **FIN_STATIC_INPUTS}
+    return dict(STATIC_INPUTS)
+
+
 #: Per-node inputs: name -> (shape after num_nodes, units, default, description); ``T0`` is
 #: the mission's shared dead-state temperature (units and description of the registry).
 NODE_INPUTS = {

@@ -28,7 +28,12 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD
 from t2t_mdao.components.hx.compressible import CompressibleCorePressureDrop
-from t2t_mdao.components.hx.geometry import FIN_DIMENSIONS, PlateFinGeometry, surface_efficiency
+from t2t_mdao.components.hx.geometry import (
+    FIN_DIMENSIONS,
+    FIN_EFFICIENCY_MODES,
+    PlateFinGeometry,
+    surface_efficiency,
+)
 from t2t_mdao.components.hx.osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
 from t2t_mdao.components.hx.stack import DEFAULT_LAYER_PATTERN, StackedCore
 from t2t_mdao.components.properties.fluids import FluidProperties, get_fluid
@@ -36,7 +41,6 @@ from t2t_mdao.components.properties.fluids import FluidProperties, get_fluid
 #: Sign of the temperature change of each side along the flow: cold heats, hot cools.
 SIDE_SIGN = np.array([1.0, -1.0])
 NTU_SPLITS = ("equal_resistance", "equal_ntu")
-FIN_EFFICIENCY_MODES = ("fixed", "variable")
 #: ``original``: the original's sizing (properties at the inlet, viscosity at the film
 #: temperature, core-friction pressure drop at the inlet density). ``engineering``: every
 #: property at the bulk-mean temperature (iterated with the outlet temperatures), the

@@ -23,7 +23,7 @@ import openmdao.api as om
 from scipy.optimize import brentq
 
 from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS
-from t2t_mdao.components.hx.geometry import surface_efficiency
+from t2t_mdao.components.hx.geometry import FIN_EFFICIENCY_MODES, surface_efficiency
 from t2t_mdao.components.hx.osf_correlations import MB_J, blended_power_law
 
 #: Cold and hot layers in one repeating cell of the stack by default: alternating.
@@ -123,7 +123,7 @@ class SideConductance(om.ExplicitComponent):
     """
 
     def initialize(self):
-        self.options.declare("fin_efficiency", default="fixed", values=("fixed", "variable"),
+        self.options.declare("fin_efficiency", default="fixed", values=FIN_EFFICIENCY_MODES,
                              desc="fixed eta_0 or straight-fin efficiency from h")
         self.options.declare("eta_0", default=DEFAULT_ETA_0, types=float,
                              desc="overall surface efficiency (fixed mode)")
@@ -337,7 +337,7 @@ class StackedCore(om.Group):
     def initialize(self):
         self.options.declare("layer_pattern", default=DEFAULT_LAYER_PATTERN, types=tuple,
                              desc="cold and hot layers per repeating cell")
-        self.options.declare("fin_efficiency", default="variable", values=("fixed", "variable"),
+        self.options.declare("fin_efficiency", default="variable", values=FIN_EFFICIENCY_MODES,
                              desc="fixed eta_0 or straight-fin efficiency from h")
         self.options.declare("eta_0", default=DEFAULT_ETA_0, types=float,
                              desc="overall surface efficiency (fixed mode)")

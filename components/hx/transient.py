@@ -76,12 +76,15 @@ import openmdao.api as om
 
 from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
 from t2t_mdao.components.hx.film_correlations import CORRELATIONS, film_coefficient, side_properties
+from t2t_mdao.components.hx.geometry import FIN_EFFICIENCY_MODES, surface_efficiency
 from t2t_mdao.components.hx.interface import (
+    FIN_STATIC_INPUTS,
     NODE_INPUTS,
     STATIC_INPUTS,
     T_GUESS,
     HXModel,
     SteadyExchanger,
+    static_input_table,
 )
 from t2t_mdao.components.hx.osf_correlations import MB_F, blended_power_law
 from t2t_mdao.components.hx.sparse_partials import PartialValues, SparsePartials
@@ -233,7 +236,7 @@ class _HXBase(om.ExplicitComponent):
                        desc=desc)
 
     def _add_static_input(self, name):
-        shape, units, val, desc = STATIC_INPUTS[name]
+        shape, units, val, desc = {**STATIC_INPUTS, **FIN_STATIC_INPUTS}[name]
         self.add_input(name, val=np.array(val, dtype=float).reshape(shape), units=units,
                        desc=desc, tags=["dymos.static_target"])
 
@@ -274,6 +277,8 @@ class HXNodeHeatTransfer(_HXBase):
     T_wall : (num_nodes, n_axial), K (state)
     T_cold, T_hot : (num_nodes, n_axial), K (states; dynamic sides only)
     A_s, A_c, D_h, alpha, delta, gamma, eta_0 : (2,), static (m**2, m**2, m, -, -, -, -)
+        (``eta_0`` with the fixed fin efficiency only)
+    b, t_f, phi_fin : (2,), static (m, m, -), with the variable fin efficiency only
     L : scalar, m, static (Gnielinski only)
 
     Outputs
@@ -287,19 +292,31 @@ class HXNodeHeatTransfer(_HXBase):
     -------
     num_nodes, n_axial, fluids, dynamic, check_range : see :class:`TransientOSFHX`
     correlation : 'manglik_bergles' or 'gnielinski'
+    fin_efficiency : 'fixed' or 'variable'
+        ``eta_0`` of the sizing, or the straight-fin efficiency from each cell's film
+        coefficient (docs/model.md §7.5): ``eta_0 = 1 - phi_fin (1 - tanh(u)/u)``,
+        ``u = (b/2) sqrt(2 h / (k_m t_f))``.
+    k_metal : float, W/(m K), the fins' conductivity (variable fin efficiency)
     """
 
     def initialize(self):
         super().initialize()
         self.options.declare("correlation", default="manglik_bergles", values=CORRELATIONS,
                              desc="film-coefficient correlation")
+        self.options.declare("fin_efficiency", default="fixed", values=FIN_EFFICIENCY_MODES,
+                             desc="eta_0 of the sizing, or the straight-fin efficiency of "
+                                  "each cell's film coefficient")
+        self.options.declare("k_metal", default=MATERIALS[DEFAULT_MATERIAL]["k"], types=float,
+                             desc="fin conductivity, W/(m K) (variable fin efficiency)")
 
     def setup(self):
         nn, n = self._common_setup()
         ix = self.ix
         self._gn = self.options["correlation"] == "gnielinski"
+        self._variable = self.options["fin_efficiency"] == "variable"
         # Gnielinski depends on alpha (laminar floor) and D_h/L, Manglik-Bergles on all ratios
-        self._statics = ["A_s", "A_c", "D_h", "alpha", "eta_0"] + (
+        self._statics = ["A_s", "A_c", "D_h", "alpha"] + (
+            list(FIN_STATIC_INPUTS) if self._variable else ["eta_0"]) + (
             ["L"] if self._gn else ["delta", "gamma"])
         for name in ("T_in", "mdot"):
             self._add_node_input(name)
@@ -394,7 +411,13 @@ class HXNodeHeatTransfer(_HXBase):
                                           st.get("delta", 1.0), st.get("gamma", 1.0), L)
             cpu, dcpu = self._cp(Tu)
             C = mdot * cpu
-            N = st["eta_0"] * st["A_s"] * h / (n * C)
+            if self._variable:
+                u = 0.5 * st["b"] * np.sqrt(2.0 * h / (self.options["k_metal"] * st["t_f"]))
+                eta0, E_fin, dlneta_dphi = surface_efficiency(u, st["phi_fin"])
+                w_h = 1.0 + 0.5 * E_fin  # d ln(eta_0 h) / d ln h
+            else:
+                eta0, w_h = st["eta_0"], 1.0
+            N = eta0 * st["A_s"] * h / (n * C)
             Neff, dNeff = _saturate(N)
             E = np.exp(-Neff)
             X = np.expm1(Neff)
@@ -409,14 +432,19 @@ class HXNodeHeatTransfer(_HXBase):
             if not derivs:
                 continue
             # d ln N / d(Tu) (plain) and d ln N / d(input) of every name (none for T_in)
-            dlnN = {"T_in": 0.0, "mdot": (dlnh["mdot"] - 1.0) / mdot,
-                    "eta_0": 1.0 / st["eta_0"], "A_s": 1.0 / st["A_s"]}
+            dlnN = {"T_in": 0.0, "mdot": (w_h * dlnh["mdot"] - 1.0) / mdot,
+                    "A_s": 1.0 / st["A_s"]}
+            if self._variable:
+                dlnN.update({"b": E_fin / st["b"], "t_f": -0.5 * E_fin / st["t_f"],
+                             "phi_fin": dlneta_dphi})
+            else:
+                dlnN["eta_0"] = 1.0 / st["eta_0"]
             for name in ("A_c", "D_h", "alpha") + (() if self._gn else ("delta", "gamma")):
-                dlnN[name] = dlnh[name] / st[name]
+                dlnN[name] = w_h * dlnh[name] / st[name]
             if self._gn:
-                dlnN["L"] = dlnh["L"] / L
+                dlnN["L"] = w_h * dlnh["L"] / L
             NdN = dNeff * N
-            dNe_Tu = NdN * (dlnh["T"] - dcpu / cpu)  # d Neff / d Tu
+            dNe_Tu = NdN * (w_h * dlnh["T"] - dcpu / cpu)  # d Neff / d Tu
             dNe = NdN[..., None] * np.stack([np.broadcast_to(dlnN[k], (nn, 2)) for k in names],
                                             axis=-1)  # d Neff / d(names)
             # --- quasi-steady cell ---
@@ -1042,6 +1070,9 @@ class TransientOSFHX(HXModel, om.Group):
     correlation : 'manglik_bergles' (default) or 'gnielinski'
     dynamic : None or (bool, bool); None: liquids dynamic, gases quasi-steady
     material : key of ``MATERIALS``
+    fin_efficiency : 'fixed' (the sizing's ``eta_0``) or 'variable' (the straight-fin
+        efficiency of each cell's film coefficient; static inputs ``b``, ``t_f``,
+        ``phi_fin`` instead of ``eta_0``)
     check_range : bool
     """
 
@@ -1062,6 +1093,9 @@ class TransientOSFHX(HXModel, om.Group):
                              desc="tag the state rates for dymos' state discovery")
         self.options.declare("material", default=DEFAULT_MATERIAL, values=tuple(MATERIALS),
                              desc="core material")
+        self.options.declare("fin_efficiency", default="fixed", values=FIN_EFFICIENCY_MODES,
+                             desc="eta_0 of the sizing, or the straight-fin efficiency of "
+                                  "each cell's film coefficient")
         self.options.declare("check_range", default=True, types=bool,
                              desc="raise AnalysisError outside the property fits' range")
 
@@ -1078,7 +1112,7 @@ class TransientOSFHX(HXModel, om.Group):
 
     def static_inputs(self):
         """Names of the static (sizing) inputs this model reads."""
-        return list(STATIC_INPUTS)
+        return list(static_input_table(self.options["fin_efficiency"]))
 
     def steady_state(self, geometry, T_in, mdot, P_in=None, T0=None, return_outputs=False):
         """Steady states for this model's options (see :func:`transient_hx_steady_state`)."""
@@ -1086,13 +1120,15 @@ class TransientOSFHX(HXModel, om.Group):
         return transient_hx_steady_state(geometry, T_in, mdot, P_in, T0, n_axial=o["n_axial"],
                                          fluids=o["fluids"], correlation=o["correlation"],
                                          dynamic=o["dynamic"], material=o["material"],
+                                         fin_efficiency=o["fin_efficiency"],
                                          return_outputs=return_outputs)
 
     def setup(self):
         c = self._common()
-        self.add_subsystem("heat", HXNodeHeatTransfer(correlation=self.options["correlation"],
-                                                      **c),
-                           promotes=["*"])
+        o = self.options
+        self.add_subsystem("heat", HXNodeHeatTransfer(
+            correlation=o["correlation"], fin_efficiency=o["fin_efficiency"],
+            k_metal=MATERIALS[o["material"]]["k"], **c), promotes=["*"])
         self.add_subsystem("storage", HXStorageRates(material=self.options["material"], **c),
                            promotes=["*"])
         self.add_subsystem("pressure", HXOperatingPressureDrop(
@@ -1103,7 +1139,7 @@ class TransientOSFHX(HXModel, om.Group):
         for name, (shape, units, val, _) in NODE_INPUTS.items():
             self.set_input_defaults(name, np.broadcast_to(val, (nn,) + shape).copy(),
                                     units=units)
-        for name, (shape, units, val, _) in STATIC_INPUTS.items():
+        for name, (shape, units, val, _) in static_input_table(o["fin_efficiency"]).items():
             self.set_input_defaults(name, np.array(val, dtype=float).reshape(shape),
                                     units=units)
         self.set_input_defaults("T_wall", T_GUESS * np.ones((nn, c["n_axial"])), units="K")
@@ -1152,12 +1188,13 @@ class TransientOSFHXSteady(om.Group):
 _STEADY_CACHE = {}
 
 
-def _steady_problem(m, n_axial, fluids, correlation, dynamic, material):
-    key = (m, n_axial, tuple(resolve_fluid(f) for f in fluids), correlation, dynamic, material)
+def _steady_problem(m, n_axial, fluids, correlation, dynamic, material, fin_efficiency):
+    key = (m, n_axial, tuple(resolve_fluid(f) for f in fluids), correlation, dynamic, material,
+           fin_efficiency)
     prob = _STEADY_CACHE.get(key)
     if prob is None:
         opts = dict(n_axial=n_axial, fluids=tuple(fluids), correlation=correlation,
-                    dynamic=dynamic, material=material)
+                    dynamic=dynamic, material=material, fin_efficiency=fin_efficiency)
         prob = om.Problem(reports=False)
         prob.model.add_subsystem("ss", TransientOSFHXSteady(num_nodes=m, hx_options=opts),
                                  promotes=["*"])
@@ -1172,7 +1209,8 @@ def _steady_problem(m, n_axial, fluids, correlation, dynamic, material):
 def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
                               n_axial=DEFAULT_N_AXIAL, fluids=("air", "pao"),
                               correlation="manglik_bergles", dynamic=None,
-                              material=DEFAULT_MATERIAL, return_outputs=False):
+                              material=DEFAULT_MATERIAL, fin_efficiency="fixed",
+                              return_outputs=False):
     """Steady state of :class:`TransientOSFHX` for given inlet conditions and geometry.
 
     Solves ``rates = 0`` for every state with :class:`TransientOSFHXSteady` (Newton on the
@@ -1184,11 +1222,12 @@ def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
     Parameters
     ----------
     geometry : dict
-        Static inputs by name (``STATIC_INPUTS``; e.g. the HXSizing outputs, SI units);
-        omitted names take the ``STATIC_INPUTS`` defaults (HX 1 of the global sizing).
+        Static inputs by name (``STATIC_INPUTS``, and ``FIN_STATIC_INPUTS`` with the variable
+        fin efficiency; e.g. the HXSizing outputs, SI units); omitted names take their
+        defaults (HX 1 of the global sizing).
     T_in, mdot : (2,) or (m, 2) arrays, K and kg/s
     P_in : (2,) or (m, 2) array, Pa (1 atm by default); T0 : float or (m,), K
-    n_axial, fluids, correlation, dynamic, material : model options
+    n_axial, fluids, correlation, dynamic, material, fin_efficiency : model options
 
     Returns
     -------
@@ -1210,8 +1249,8 @@ def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
     P_in = np.broadcast_to(np.full(2, P_STD) if P_in is None else np.asarray(P_in, float), (m, 2))
     T0 = np.broadcast_to(288.15 if T0 is None else np.asarray(T0, float), (m,))
     dyn = resolve_dynamic(fluids, dynamic)
-    prob = _steady_problem(m, n_axial, fluids, correlation, dyn, material)
-    for name, (shape, units, default, _) in STATIC_INPUTS.items():
+    prob = _steady_problem(m, n_axial, fluids, correlation, dyn, material, fin_efficiency)
+    for name, (shape, units, default, _) in static_input_table(fin_efficiency).items():
         val = geometry.get(name, default)  # omitted keys: the documented defaults
         prob.set_val(name, np.reshape(np.asarray(val, dtype=float), shape), units=units)
     prob.set_val("T_in", T_in, units="K")

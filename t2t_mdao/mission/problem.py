@@ -91,7 +91,8 @@ def build_mission_problem(case, engine_builder=None, name=None):
     if not isinstance(case, MissionCase):
         case = load_mission_case(case)
     points, settings, designs = hx_inputs(case)
-    thermal = ThermalSystem(case, points) if case.data["thermal"]["enabled"] else None
+    thermal = (ThermalSystem(case, points, settings) if case.data["thermal"]["enabled"]
+               else None)
     prob = MissionProblem(case, thermal, engine_builder or turbofan_builder, name=name)
     prob.model.add_subsystem("pre_mission", HXDesignBank(points=points, designs=designs,
                                                          settings=settings))

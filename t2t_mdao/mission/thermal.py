@@ -31,7 +31,7 @@ import openmdao.api as om
 
 from t2t_mdao.components.electrical.power_balance import DUTY_LOADS
 from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction
-from t2t_mdao.components.hx.interface import STATIC_INPUTS, SteadyExchanger
+from t2t_mdao.components.hx.interface import FIN_STATIC_INPUTS, STATIC_INPUTS, SteadyExchanger
 from t2t_mdao.components.hx.lumped import LumpedHX
 from t2t_mdao.components.hx.transient import TransientOSFHX
 from t2t_mdao.components.thermal.aptms import (
@@ -50,6 +50,7 @@ from t2t_mdao.components.thermal.ftms import (
 from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
 from t2t_mdao.components.variables import SHARED_VARIABLES
+from t2t_mdao.config.sizing_case import SizingSettings
 from t2t_mdao.mission.builders import SubsystemBuilder
 from t2t_mdao.mission.domain import DomainLimit
 
@@ -80,12 +81,17 @@ class ThermalSystem(SubsystemBuilder):
         With ``case.data['thermal']['enabled']`` true.
     points : dict of DesignPoint
         The exchangers' design points (for their fluids).
+    settings : SizingSettings, optional
+        The sizing settings of the case's ``[hx] sizing_case`` (their ``fin_efficiency`` and
+        ``material`` are the multi-node exchangers' too); the defaults of
+        :class:`~t2t_mdao.config.sizing_case.SizingSettings` if omitted.
     """
 
-    def __init__(self, case, points):
+    def __init__(self, case, points, settings=None):
         t = case.data["thermal"]
         self.case = case
         self.config = t
+        self.sizing = settings or SizingSettings()
         # the case's loader (load_mission_case) checked the parameters, their engine count
         # and the models
         self.params = ThermalParameters.from_dict(t["parameters"])
@@ -111,7 +117,8 @@ class ThermalSystem(SubsystemBuilder):
             return LumpedHX(num_nodes=nn, fluids=fl, state_tags=False, check_range=False)
         return TransientOSFHX(num_nodes=nn, n_axial=self.config["n_axial"], fluids=fl,
                               correlation=self.config["correlation"], state_tags=False,
-                              check_range=False)
+                              check_range=False, material=self.sizing.material,
+                              fin_efficiency=self.sizing.fin_efficiency)
 
     @property
     def quasi_steady(self):
@@ -151,12 +158,13 @@ class ThermalSystem(SubsystemBuilder):
     def parameters(self):
         """Static exchanger inputs fed from the pre-mission sizing (see
         :meth:`SubsystemBuilder.parameters`)."""
-        table = {k: (v[0], v[1]) for k, v in STATIC_INPUTS.items()}
+        table = {k: (v[0], v[1]) for k, v in {**STATIC_INPUTS, **FIN_STATIC_INPUTS}.items()}
         table["m_hx"] = ((1,), "kg")
         out = {}
         for i in HX_IDS:
             for name in self._probe(i).static_inputs():
-                src = (f"pre_mission.design.hx{i}_L" if name == "L"
+                # L and t_f are sizing inputs: their source is the design's IVC
+                src = (f"pre_mission.design.hx{i}_{name}" if name in ("L", "t_f")
                        else f"pre_mission.hx{i}.{name}")
                 shape, units = table[name]
                 out[f"hx{i}_{name}"] = {"units": units, "shape": shape, "val": None,

@@ -46,7 +46,8 @@ MODELS = ("transient_osf", "original_lumped")
 #: HXSizing outputs (and the L input) that the rating models read, with units.
 GEOMETRY_UNITS = {"A_s": "m**2", "A_c": "m**2", "D_h": "m", "alpha": None, "delta": None,
                   "gamma": None, "eta_0": None, "L": "m", "m_metal": "kg", "m_fluid": "kg",
-                  "m_hx": "kg", "sigma": None, "h_film": "W/(m**2*K)", "Re": None}
+                  "m_hx": "kg", "sigma": None, "h_film": "W/(m**2*K)", "Re": None,
+                  "b": "m", "t_f": "m", "phi_fin": None}
 
 
 # ------------------------------------------------------------------------------------------

@@ -119,3 +119,25 @@ def test_every_builder_declares_what_the_ode_has(case_name, cooling_air):
         declared += list(builder.states()) + list(builder.parameters()) + list(
             builder.timeseries())
     assert len(declared) == len(set(declared))
+
+
+def test_the_sizing_cases_fin_efficiency_and_material_reach_the_mission_exchangers():
+    # a mission sized with the variable fin efficiency (and another core material) flies
+    # exchangers that evaluate it per cell: their statics are b, t_f, phi_fin (t_f from the
+    # design's dimensions, the others from the sizing), not the design point's eta_0
+    from dataclasses import replace
+
+    case = load_mission_case(read_case_file(cases_dir() / "integrated.toml"))
+    points, settings, _ = hx_inputs(case)
+    settings = replace(settings, fin_efficiency="variable", material="copper")
+    thermal = ThermalSystem(case, points, settings)
+    model = thermal._probe("1")
+    assert model.options["fin_efficiency"] == "variable"
+    assert model.options["material"] == "copper"
+    params = thermal.parameters()
+    assert "hx1_eta_0" not in params
+    assert params["hx1_t_f"]["source"] == "pre_mission.design.hx1_t_f"
+    assert params["hx1_phi_fin"]["source"] == "pre_mission.hx1.phi_fin"
+    assert params["hx1_b"]["units"] == "m"
+    # the default (and the shipped cases): the sizing's eta_0
+    assert "hx1_eta_0" in ThermalSystem(case, points).parameters()

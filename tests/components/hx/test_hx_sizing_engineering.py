@@ -255,3 +255,40 @@ def test_the_stack_is_one_buildable_block_that_delivers_the_duty(pattern):
     assert 0.005 < prob.get_val("R_wall")[0] * UA < 0.5
     assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-9,
                           rtol=1e-8)
+
+
+@pytest.mark.parametrize("hx_id", ["4", "6"])
+def test_the_shipped_engineering_optima_are_todays_global_optima(hx_id, tmp_path):
+    # cases/data/hx_sizes_global_engineering.json is what `t2t size-hx --case
+    # cases/hx_sizing_engineering.toml --method global` gives today (the two quickest
+    # exchangers here; the same check as tests/studies/test_hx_sizing_study.py's): mass and
+    # design to 1e-6 relative, both SLSQP runs stopping at 1e-9
+    from t2t_mdao.studies.hx_sizing import run_global
+
+    points, bounds, settings = load_sizing_case(ENGINEERING_CASE)
+    fresh = run_global(points[hx_id], bounds, settings, tmp_path / "g.sql")
+    shipped = json.loads(ENGINEERING_SIZES.read_text())[hx_id]["global"]
+    assert fresh["mass_kg"] == pytest.approx(shipped["mass_kg"], rel=1e-6)
+    for key, value in shipped["design"].items():
+        assert fresh["design"][key] == pytest.approx(value, rel=1e-6), key
+
+
+def test_a_choked_start_is_left_by_the_local_optimizer(tmp_path):
+    # at the bounds table's start point both air streams of HX 2 choke with the engineering
+    # physics; the flagged outputs (mach_out > 1, dP > P_in, both with gradients) lead SLSQP
+    # back to a feasible design: the global optimum, here
+    from t2t_mdao.studies.hx_sizing import run_local
+
+    points, bounds, settings = load_sizing_case(ENGINEERING_CASE)
+    prob = build_hx_sizing_problem(points["2"], settings, bounds)
+    prob.setup()
+    for var in SIZING_VARIABLES:
+        prob.set_val(var, bounds.start[var], units=bounds.units[var])
+    prob.run_model()
+    assert np.all(prob.get_val("mach_out") > 1.0)
+    assert np.all(prob.get_val("dP") > points["2"].P)
+    result = run_local(points["2"], bounds, settings, tmp_path / "l.sql")
+    assert result["success"] and result["max_constraint_violation"] < 1e-9
+    assert result["mach_out_cold"] <= settings.mach_max + 1e-6
+    shipped = json.loads(ENGINEERING_SIZES.read_text())["2"]["global"]
+    assert result["mass_kg"] == pytest.approx(shipped["mass_kg"], rel=1e-6)

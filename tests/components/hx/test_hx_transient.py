@@ -31,9 +31,10 @@ from t2t_mdao.components.hx.transient import (
 )
 from t2t_mdao.components.properties.fluids import Fluid, PropertyRangeError, get_fluid
 from t2t_mdao.config.data import read_design_points
+from t2t_mdao.config.sizing_case import load_sizing_case
 from t2t_mdao.studies.hx_transient import hx_time_constants
 
-from helpers import shipped_global_geometry
+from helpers import shipped_global_designs, shipped_global_geometry
 
 POINTS = read_design_points()
 HX_IDS = list(POINTS)
@@ -170,6 +171,39 @@ def test_partials_against_complex_step(fluids, dynamic, correlation, n):
     prob.run_model()
     data = prob.check_partials(method="cs", out_stream=None)
     assert_check_partials(data, atol=1e-8, rtol=1e-8)
+
+
+@pytest.mark.parametrize("fluids,dynamic,correlation", PARTIAL_CASES[:3])
+def test_partials_with_the_variable_fin_efficiency(fluids, dynamic, correlation):
+    # eta_0 follows each cell's film coefficient (statics b, t_f, phi_fin instead of eta_0)
+    nn, n = 3, 4
+    prob = _model_problem(nn, n, fluids=fluids, dynamic=dynamic, correlation=correlation,
+                          fin_efficiency="variable", material="stainless_316")
+    _random_state(prob, np.random.default_rng(11), nn, n, fluids)
+    prob.run_model()
+    data = prob.check_partials(method="cs", out_stream=None, includes=["*heat*"])
+    assert_check_partials(data, atol=1e-8, rtol=1e-8)
+
+
+@pytest.mark.parametrize("hx_id", ["1", "4", "5"])
+def test_variable_fin_efficiency_rates_its_own_sizing_at_the_design_point(hx_id):
+    # a core sized with the variable fin efficiency, rated by the multi-node model with the
+    # straight-fin efficiency of each cell's film coefficient and the sizing's (frozen)
+    # properties: the design duty within 0.5 % at 20 nodes (the axial discretization, as
+    # for the fixed eta_0 above)
+    from dataclasses import replace
+
+    from t2t_mdao.studies.hx_transient import sized_geometry
+
+    dp = POINTS[hx_id]
+    _, bounds, settings = load_sizing_case()
+    settings = replace(settings, fin_efficiency="variable")
+    geom = sized_geometry(dp, shipped_global_designs()[hx_id]["design"], settings, bounds)
+    o = transient_hx_steady_state(geom, dp.T_in, dp.mdot, dp.P, n_axial=20,
+                                  fluids=_frozen_fluids(dp), dynamic=default_dynamic(dp.fluids),
+                                  fin_efficiency="variable", return_outputs=True)["outputs"]
+    assert abs(o["Q"] / dp.Q - 1.0) < 5e-3
+    assert np.all(geom["eta_0"] < 0.999) and np.all(geom["eta_0"] > 0.3)
 
 
 @pytest.mark.parametrize("gas_density", ["inlet", "local"])
