@@ -3,6 +3,8 @@
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS
+
 FIN_DIMENSIONS = ("s", "h", "l", "t_f", "t")
 FIN_DIMENSION_DESC = {
     "s": "fin channel width (clear spacing between fins)",
@@ -27,6 +29,43 @@ DESIGN_RANGES = {"s": (0.1, 20.0), "h": (0.5, 50.0), "l": (0.5, 100.0), "t_f": (
 #: ``fixed``: a constant overall surface efficiency ``eta_0``; ``variable``: the straight-fin
 #: efficiency from the film coefficient (:func:`surface_efficiency`, docs/model.md §7.5).
 FIN_EFFICIENCY_MODES = ("fixed", "variable")
+
+
+#: Per-side inputs of a film-coefficient solve: (name, units, default, description).
+FILM_SIDE_INPUTS = (("mdot", "kg/s", 1.0, "mass flow"), ("mu", "Pa*s", 1.8e-5, "viscosity"),
+                    ("cp", "J/(kg*K)", 1000.0, "specific heat"),
+                    ("k", "W/(m*K)", 0.026, "thermal conductivity"),
+                    ("D_h", "m", 2e-3, "hydraulic diameter"),
+                    ("alpha", None, 0.2, "s/h"), ("delta", None, 0.1, "t_f/l"),
+                    ("gamma", None, 0.2, "t_f/s"))
+#: ... and those the variable fin efficiency adds.
+FIN_SIDE_INPUTS = (("b", "m", 5e-3, "plate gap"), ("t_f", "m", 1e-4, "fin thickness"),
+                   ("phi_fin", None, 0.7, "fin share of the heat-transfer area"))
+
+
+def add_film_side_inputs(component, extra=()):
+    """Add the (2,) side inputs of a film-coefficient solve and the core length ``L``.
+
+    ``FILM_SIDE_INPUTS``, then ``extra`` (same tuples), then ``FIN_SIDE_INPUTS`` when the
+    component's ``fin_efficiency`` option is ``'variable'``. Returns the side inputs' names.
+    """
+    side_inputs = list(FILM_SIDE_INPUTS) + list(extra)
+    if component.options["fin_efficiency"] == "variable":
+        side_inputs += list(FIN_SIDE_INPUTS)
+    for name, units, val, desc in side_inputs:
+        component.add_input(name, val=val * np.ones(2), units=units, desc=desc)
+    component.add_input("L", val=0.5, units="m", desc="core length in the flow direction")
+    return [n for n, *_ in side_inputs]
+
+
+def declare_fin_efficiency_options(options):
+    """Declare ``fin_efficiency``, ``eta_0`` and ``k_metal`` on a component's options."""
+    options.declare("fin_efficiency", default="fixed", values=FIN_EFFICIENCY_MODES,
+                    desc="fixed eta_0 or straight-fin efficiency from h")
+    options.declare("eta_0", default=DEFAULT_ETA_0, types=float,
+                    desc="overall surface efficiency (fixed mode)")
+    options.declare("k_metal", default=MATERIALS[DEFAULT_MATERIAL]["k"], types=float,
+                    desc="fin conductivity, W/(m K) (variable mode)")
 
 
 def surface_efficiency(u, phi_fin):

@@ -32,6 +32,8 @@ from t2t_mdao.components.hx.geometry import (
     FIN_DIMENSIONS,
     FIN_EFFICIENCY_MODES,
     PlateFinGeometry,
+    add_film_side_inputs,
+    declare_fin_efficiency_options,
     surface_efficiency,
 )
 from t2t_mdao.components.hx.osf_correlations import MB_J, ManglikBerglesFactors, blended_power_law
@@ -307,33 +309,12 @@ class FlowAreaSizing(om.ExplicitComponent):
     _MAXITER = 100
 
     def initialize(self):
-        self.options.declare("fin_efficiency", default="fixed", values=FIN_EFFICIENCY_MODES,
-                             desc="fixed eta_0 or straight-fin efficiency from h")
-        self.options.declare("eta_0", default=DEFAULT_ETA_0, types=float,
-                             desc="overall surface efficiency (fixed mode)")
-        self.options.declare("k_metal", default=MATERIALS[DEFAULT_MATERIAL]["k"], types=float,
-                             desc="fin conductivity, W/(m K) (variable mode)")
+        declare_fin_efficiency_options(self.options)
 
     def setup(self):
         self._variable = self.options["fin_efficiency"] == "variable"
-        side_inputs = [
-            ("mdot", "kg/s", 1.0, "mass flow"),
-            ("mu", "Pa*s", 1.8e-5, "viscosity at film T"),
-            ("cp", "J/(kg*K)", 1000.0, "specific heat"),
-            ("k", "W/(m*K)", 0.026, "thermal conductivity"),
-            ("D_h", "m", 2e-3, "hydraulic diameter"),
-            ("alpha", None, 0.2, "s/h"),
-            ("delta", None, 0.1, "t_f/l"),
-            ("gamma", None, 0.2, "t_f/s"),
-            ("ntu_side", None, 2.0, "required (eta_0 h A)/C"),
-        ]
-        if self._variable:
-            side_inputs += [("b", "m", 5e-3, "plate gap"), ("t_f", "m", 1e-4, "fin thickness"),
-                            ("phi_fin", None, 0.7, "fin share of the heat-transfer area")]
-        self._side_names = [n for n, *_ in side_inputs]
-        for name, units, val, desc in side_inputs:
-            self.add_input(name, val=val * np.ones(2), units=units, desc=desc)
-        self.add_input("L", val=0.5, units="m", desc="core length in the flow direction")
+        self._side_names = add_film_side_inputs(
+            self, extra=[("ntu_side", None, 2.0, "required (eta_0 h A)/C")])
         self.add_output("Re", val=[1000.0, 1000.0], desc="design Reynolds number")
         self.add_output("A_c", val=[0.01, 0.01], units="m**2", desc="free-flow area")
         self.add_output("h_film", val=[100.0, 100.0], units="W/(m**2*K)",

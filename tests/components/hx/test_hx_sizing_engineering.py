@@ -35,17 +35,21 @@ ENGINEERING_SIZES = cases_dir() / "data" / "hx_sizes_global_engineering.json"
 SIGN = np.array([1.0, -1.0])  # the cold side heats, the hot side cools
 
 
-def _component_problem(hx_id, fin_efficiency="variable"):
+GEOMETRY_MM = dict(s=[1.1, 1.6], h=[7.0, 4.0], l=[4.0, 3.0], t_f=[0.2, 0.15], t=[1.0, 2.0])
+
+
+def _component_problem(hx_id, **hx_options):
+    """HXSizing with the engineering physics (variable fin efficiency unless told otherwise)
+    at ``hx_id``'s design point and the geometry ``GEOMETRY_MM``, L = 0.2 m, run."""
     points, _, _ = load_sizing_case(ENGINEERING_CASE)
     dp = points[hx_id]
     prob = om.Problem(reports=False)
-    prob.model.add_subsystem("hx", HXSizing(fluids=dp.fluids, physics="engineering",
-                                            fin_efficiency=fin_efficiency), promotes=["*"])
+    opts = dict(physics="engineering", fin_efficiency="variable", **hx_options)
+    prob.model.add_subsystem("hx", HXSizing(fluids=dp.fluids, **opts), promotes=["*"])
     prob.setup(force_alloc_complex=True)
     for name, val in (("T_in", dp.T_in), ("mdot", dp.mdot), ("Q", dp.Q), ("P", dp.P)):
         prob.set_val(name, val)
-    geom = dict(s=[1.1, 1.6], h=[7.0, 4.0], l=[4.0, 3.0], t_f=[0.2, 0.15], t=[1.0, 2.0])
-    for name, val in geom.items():
+    for name, val in GEOMETRY_MM.items():
         prob.set_val(name, val, units="mm")
     prob.set_val("L", 0.2)
     prob.run_model()
@@ -223,20 +227,8 @@ def test_correlation_range_and_mach_constraints_are_declared_where_they_apply():
 
 @pytest.mark.parametrize("pattern", [(1, 1), (2, 1)])
 def test_the_stack_is_one_buildable_block_that_delivers_the_duty(pattern):
-    points, _, _ = load_sizing_case(ENGINEERING_CASE)
-    dp = points["1"]
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("hx", HXSizing(fluids=dp.fluids, physics="engineering",
-                                            fin_efficiency="variable", layer_pattern=pattern,
-                                            material="stainless_316"), promotes=["*"])
-    prob.setup(force_alloc_complex=True)
-    for name, val in (("T_in", dp.T_in), ("mdot", dp.mdot), ("Q", dp.Q), ("P", dp.P)):
-        prob.set_val(name, val)
-    geom = dict(s=[1.1, 1.6], h=[7.0, 4.0], l=[4.0, 3.0], t_f=[0.2, 0.15], t=[1.0, 2.0])
-    for name, val in geom.items():
-        prob.set_val(name, val, units="mm")
-    prob.set_val("L", 0.2)
-    prob.run_model()
+    prob, _ = _component_problem("1", layer_pattern=pattern, material="stainless_316")
+    geom = GEOMETRY_MM
     # both sides' free-flow areas come from one block: p X h s / (s + t_f) on each side
     X = prob.get_val("X", units="m")[0]
     s, h, tf = (np.array(geom[k]) * 1e-3 for k in ("s", "h", "t_f"))
