@@ -145,7 +145,10 @@ def gas_core_march(p_in, T0_in, T0_out, G, phi, Kc, Ke, sigma, cp, n_segments, R
     d_dP, d_mach : arrays (n, 9)
         Derivatives with respect to (p_in, T0_in, T0_out, G, phi, Kc, Ke, sigma, cp).
     choked : bool array
-        Where the flow chokes (no subsonic solution). There the stream cannot pass its flow,
+        Where the flow chokes: a core segment has no subsonic solution, or the entrance
+        contraction alone would take half the inlet pressure (its incompressible form means
+        nothing there: the contraction itself chokes near that ratio). There the stream
+        cannot pass its flow,
         and ``mach_out = X`` and ``dP = X p_in`` with ``X = 1 + ln(1 + phi / (4 f L*/D_h)(M_h))``
         (the Fanno friction ratio at the header Mach number
         ``M_h = G sqrt(R T0_in / gamma) / p_in``): above one and above the whole inlet

@@ -10,7 +10,9 @@ the exchanger delivers the design duty, then the pressure drops, areas, volumes 
 
 Every component is explicit; the only nonlinear solve (the flow area of each side) happens
 inside :class:`FlowAreaSizing`, to machine precision, with derivatives from the
-implicit-function theorem. Side index 0 is the cold stream, 1 the hot stream.
+implicit-function theorem. Side index 0 is the cold stream, 1 the hot stream. That is the
+original's algorithm (``physics = "original"``); ``physics = "engineering"`` replaces its
+property evaluation, flow-area solve and pressure drop (see :class:`HXSizing`).
 
 Deviations from the original listing, on purpose (see the spec's list of its defects):
 the published Manglik-Bergles exponents are used; the effectiveness-Ntu inversion is exact
@@ -44,9 +46,11 @@ from t2t_mdao.components.properties.fluids import FluidProperties, get_fluid
 SIDE_SIGN = np.array([1.0, -1.0])
 NTU_SPLITS = ("equal_resistance", "equal_ntu")
 #: ``original``: the original's sizing (properties at the inlet, viscosity at the film
-#: temperature, core-friction pressure drop at the inlet density). ``engineering``: every
-#: property at the bulk-mean temperature (iterated with the outlet temperatures), the
-#: header-to-header pressure drop with entrance and exit losses, compressible on gas sides
+#: temperature, each side's flow area on its own, core-friction pressure drop at the inlet
+#: density). ``engineering`` (docs/model.md §7.11): every property at the bulk-mean
+#: temperature (iterated with the outlet temperatures), one stack of both sides' layers with
+#: the plates' resistance (:mod:`~t2t_mdao.components.hx.stack`), the header-to-header
+#: pressure drop with entrance and exit losses, compressible on gas sides
 #: (:mod:`~t2t_mdao.components.hx.compressible`), and the core-outlet Mach number.
 PHYSICS = ("original", "engineering")
 
