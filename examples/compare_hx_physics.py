@@ -6,7 +6,7 @@ to header, with entrance and exit losses and a compressible gas core, from their
 free-flow areas. Beside them the engineering optima
 (``cases/data/hx_sizes_global_engineering.json``, ``cases/hx_sizing_engineering.toml``):
 mass, drops, outlet Mach number, the block's dimensions and what lies outside the
-Manglik-Bergles data range. :func:`t2t_mdao.post.hx_physics.compare_sizing_physics` does the
+Manglik-Bergles data range. :func:`t2t_mdao.studies.hx_physics.compare_sizing_physics` does the
 work; nothing is re-sized.
 
 Run time: about 5 s on two cores.
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from t2t_mdao.post.hx_physics import compare_sizing_physics
+from t2t_mdao.studies.hx_physics import compare_sizing_physics
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -74,7 +74,7 @@ import warnings
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, SIDES
+from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, R_AIR, SIDES
 from t2t_mdao.components.hx.film_correlations import CORRELATIONS, film_coefficient, side_properties
 from t2t_mdao.components.hx.geometry import FIN_EFFICIENCY_MODES, surface_efficiency
 from t2t_mdao.components.hx.interface import (
@@ -767,6 +767,79 @@ class HXOperatingPressureDrop(_HXBase):
         self.sp.assemble(partials, vals)
 
 
+class HXOutletMach(_HXBase):
+    """Mach number at each gas side's core outlet: the choking margin in the mission.
+
+    ``M = G sqrt(R T_out / gamma) / P_out`` with ``G = mdot / A_c``, ``gamma = c_p/(c_p - R)``
+    at the outlet temperature and ``P_out = P_in - dP``; 1 means the side cannot pass its
+    flow (docs/model.md §7.11). The outlet temperature stands for the static one (below
+    Mach 0.5 they differ by less than 5 %); ``P_out`` is floored smoothly at 1 kPa, so that
+    an incompressible drop beyond the inlet pressure (the default gas density, §7.8) gives a
+    large, finite number rather than none. Liquid sides report 0.
+
+    Inputs
+    ------
+    mdot, T_out, P_in, dP : (num_nodes, 2), kg/s, K, Pa, Pa
+    A_c : (2,), m**2, static
+
+    Outputs
+    -------
+    mach_out : (num_nodes, 2), dimensionless
+    """
+
+    #: Smooth floor of the outlet pressure, Pa, and its width.
+    P_FLOOR, P_WIDTH = 1.0e3, 100.0
+
+    def setup(self):
+        nn, _ = self._common_setup()
+        self._add_node_input("mdot")
+        self._add_node_input("P_in")
+        self.add_input("T_out", val=T_GUESS * np.ones((nn, 2)), units="K",
+                       desc="outlet temperature of each side")
+        self.add_input("dP", val=np.zeros((nn, 2)), units="Pa", desc="pressure drop of each side")
+        self._add_static_input("A_c")
+        self.add_output("mach_out", val=np.zeros((nn, 2)),
+                        desc="Mach number at the core outlet of each gas side (0: liquid)")
+        gas = np.array([f.is_gas for f in self._fl])
+        rows = np.arange(nn * 2).reshape(nn, 2)[:, gas].ravel()
+        self._rows = rows
+        if rows.size:
+            for name in ("mdot", "P_in", "T_out", "dP"):
+                self.declare_partials("mach_out", name, rows=rows, cols=rows)
+            self.declare_partials("mach_out", "A_c", rows=rows, cols=rows % 2)
+
+    def _evaluate(self, inputs):
+        gas = self._rows
+        flat = {n: inputs[n].ravel()[gas] for n in ("mdot", "P_in", "T_out", "dP")}
+        A_c = inputs["A_c"][gas % 2]
+        T = flat["T_out"]
+        cp = np.empty_like(T)
+        dcp = np.empty_like(T)
+        for x in range(2):
+            on = gas % 2 == x
+            if np.any(on):
+                cp[on], dcp[on], _ = self._fl[x].cp(T[on])
+        p_free = flat["P_in"] - flat["dP"] - self.P_FLOOR
+        sp, dsp = softplus(p_free, self.P_WIDTH)
+        P_out = self.P_FLOOR + sp
+        mach = flat["mdot"] / A_c * np.sqrt(R_AIR * T * (cp - R_AIR) / cp) / P_out
+        dlnM_dT = 0.5 / T + 0.5 * dcp * (1.0 / (cp - R_AIR) - 1.0 / cp)
+        return mach, {"mdot": mach / flat["mdot"], "A_c": -mach / A_c,
+                      "T_out": mach * dlnM_dT, "P_in": -mach * dsp / P_out,
+                      "dP": mach * dsp / P_out}
+
+    def compute(self, inputs, outputs):
+        out = np.zeros(outputs["mach_out"].size, dtype=outputs["mach_out"].dtype)
+        if self._rows.size:
+            out[self._rows] = self._evaluate(inputs)[0]
+        outputs["mach_out"] = out.reshape(outputs["mach_out"].shape)
+
+    def compute_partials(self, inputs, partials):
+        if self._rows.size:
+            for name, val in self._evaluate(inputs)[1].items():
+                partials["mach_out", name] = val
+
+
 class HXOutletsAndDuty(_HXBase):
     """Outlet temperatures, duty and pressure drops from the node fields.
 
@@ -1134,6 +1207,7 @@ class TransientOSFHX(HXModel, om.Group):
         self.add_subsystem("pressure", HXOperatingPressureDrop(
             gas_density=self.options["gas_density"], **c), promotes=["*"])
         self.add_subsystem("outlets", HXOutletsAndDuty(**c), promotes=["*"])
+        self.add_subsystem("mach", HXOutletMach(**c), promotes=["*"])
         self.add_subsystem("entropy", HXEntropyGeneration(**c), promotes=["*"])
         nn = c["num_nodes"]
         for name, (shape, units, val, _) in NODE_INPUTS.items():

@@ -182,6 +182,8 @@ class ThermalSystem(SubsystemBuilder):
                  "P_pump_elec", "P_vcs_elec", "P_hx_pumping", "Q_vcs", "W_recirc"]
         for i in HX_IDS:
             names += [f"hx{i}.Q", f"hx{i}.T_out", f"hx{i}.dP", f"hx{i}.Sgen", f"hx{i}.Xdot_des"]
+            if self.models[i] == "transient_osf":
+                names.append(f"hx{i}.mach_out")
         return names
 
     def domain_limits(self):

@@ -30,7 +30,9 @@ MISSION_ROWS = (
 #: Per-HX rows: (label, key of summary["hx"][id], format).
 HX_ROWS = (("s_cold, mm", "s_cold_mm", "{:.3f}"), ("s_hot, mm", "s_hot_mm", "{:.3f}"),
            ("L, m", "L_m", "{:.3f}"), ("mass, kg", "mass_kg", "{:.2f}"),
-           ("dP cold, kPa", "dP_cold_Pa", "{:.2f}"), ("dP hot, kPa", "dP_hot_Pa", "{:.2f}"))
+           ("dP cold, kPa", "dP_cold_Pa", "{:.2f}"), ("dP hot, kPa", "dP_hot_Pa", "{:.2f}"),
+           ("max outlet Mach cold", "mach_out_max_cold", "{:.3f}"),
+           ("max outlet Mach hot", "mach_out_max_hot", "{:.3f}"))
 
 
 def _get(d, path):
@@ -104,7 +106,8 @@ def _rows(table):
     hx_fmts = {label: fmt for label, _, fmt in HX_ROWS}
     for i, rows in table["hx"].items():
         sections.append((f"HX {i}", [(k, [_fmt(v, hx_fmts[k]) for v in vals])
-                                     for k, vals in rows.items()]))
+                                     for k, vals in rows.items()
+                                     if any(v is not None for v in vals)]))
     return sections
 
 

@@ -237,13 +237,14 @@ def _summary_table(summary):
                           for k, v in val.items())
             out.append(f"<table><caption>{html.escape(key)}</caption>{sub}</table>")
     if "hx" in summary:
-        keys = list(next(iter(summary["hx"].values())))
+        # every key any exchanger has (a model may add its own, e.g. the outlet Mach numbers)
+        keys = list(dict.fromkeys(k for r in summary["hx"].values() for k in r))
         head = "<tr><th>HX</th>" + "".join(f"<th>{html.escape(k)}</th>" for k in keys) + "</tr>"
         body = "".join(
             "<tr><td>"
             + html.escape(i)
             + "</td>"
-            + "".join(f"<td>{html.escape(_fmt(r[k]))}</td>" for k in keys)
+            + "".join(f"<td>{html.escape(_fmt(r.get(k, '-')))}</td>" for k in keys)
             + "</tr>"
             for i, r in summary["hx"].items()
         )

@@ -32,6 +32,13 @@ def hx_summary(prob, case):
                       "dP_cold_Pa": float(dP[0]), "dP_hot_Pa": float(dP[1]),
                       "s_cold_mm": float(s[0]), "s_hot_mm": float(s[1]),
                       "L_m": float(prob.get_val(f"pre_mission.design.hx{hx_id}_L", units="m")[0])}
+        thermal = prob.thermal
+        if thermal is not None and f"hx{hx_id}.mach_out" in thermal.timeseries():
+            # the highest core-outlet Mach number of each side over the mission (0 for a
+            # liquid; 1 or more: that side could not pass its flow there)
+            mach = _phase_values(prob, case, f"hx{hx_id}_mach_out")
+            out[hx_id]["mach_out_max_cold"] = float(np.max(mach[:, 0]))
+            out[hx_id]["mach_out_max_hot"] = float(np.max(mach[:, 1]))
     return out
 
 

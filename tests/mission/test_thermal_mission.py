@@ -277,3 +277,20 @@ def test_segment_ode_solves_once_per_point(short_mission):
     scale = np.max(np.abs(J_fresh))
     assert np.max(np.abs(J - J_fresh)) <= 1e-6 * scale
     assert np.allclose(fresh.rates(0.0, x), f, rtol=1e-6, atol=1e-9 * np.max(np.abs(f)))
+
+
+def test_the_summary_reports_each_sides_highest_outlet_mach_number(short_mission):
+    # the multi-node exchangers' choking margin over the mission (summary.json, hx block):
+    # positive on every air side, 0 on the liquid ones; the lumped model has none
+    from t2t_mdao.studies.run import hx_summary
+
+    prob, case = short_mission
+    hx = hx_summary(prob, case)
+    if case.data["hx"]["model"] == "original_lumped":
+        assert all("mach_out_max_cold" not in r for r in hx.values())
+        return
+    for hx_id in HX_IDS:
+        for x, side in enumerate(("cold", "hot")):
+            gas = prob.thermal.fluids[hx_id][x] == "air"
+            mach = hx[hx_id][f"mach_out_max_{side}"]
+            assert (0.0 < mach < 5.0) if gas else mach == 0.0, (hx_id, side, mach)

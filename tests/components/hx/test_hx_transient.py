@@ -612,3 +612,25 @@ def test_non_physical_inputs_raise_analysis_error():
     local.set_val("mdot", np.array([[40.0, 1.0], [1.0, 1.0]]))
     with pytest.raises(om.AnalysisError, match="pressure drop exceeds"):
         local.run_model()
+
+
+def test_outlet_mach_number_is_the_gas_velocity_over_the_speed_of_sound():
+    # M = V / a with V = mdot / (rho A_c), rho = P_out / (R T_out), a = sqrt(gamma R T_out):
+    # the identity, side by side; the PAO side reports 0; a drop beyond the inlet pressure
+    # (possible with the incompressible gas density) gives a large, finite number
+    from t2t_mdao.components.constants import R_AIR
+
+    nn, n, fluids = 2, 3, ("air", "pao")
+    prob = _model_problem(nn, n, fluids=fluids)
+    _random_state(prob, np.random.default_rng(3), nn, n, fluids)
+    prob.run_model()
+    mach = prob.get_val("mach_out")
+    T, P_out = prob.get_val("T_out")[:, 0], (prob.get_val("P_in") - prob.get_val("dP"))[:, 0]
+    cp = get_fluid("air").cp(T)[0]
+    V = prob.get_val("mdot")[:, 0] / (P_out / (R_AIR * T) * prob.get_val("A_c")[0])
+    assert np.allclose(mach[:, 0], V / np.sqrt(cp / (cp - R_AIR) * R_AIR * T), rtol=1e-12)
+    assert np.all(mach[:, 1] == 0.0)
+    prob.set_val("P_in", [[2.0e3, 2.0e5], [2.0e3, 2.0e5]])
+    prob.run_model()
+    assert np.all(np.isfinite(prob.get_val("mach_out"))) and np.all(
+        prob.get_val("mach_out")[:, 0] > 1.0)

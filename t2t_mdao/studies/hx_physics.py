@@ -5,7 +5,7 @@ free-flow areas, as its recorder holds them) and rates its pressure drops with t
 engineering physics: header to header, entrance and exit losses, a compressible gas core,
 the core-outlet Mach number (or choking). :func:`compare_sizing_physics` sets that beside
 the engineering optimum of the same exchanger. Used by ``examples/compare_hx_physics.py``
-and the results page (docs/results.md §2).
+and the results page (docs/results.md §2.1).
 """
 
 import json
@@ -14,28 +14,20 @@ import numpy as np
 
 from t2t_mdao.components.hx.compressible import gas_core_march, loss_coefficients
 from t2t_mdao.components.properties.fluids import get_fluid
-from t2t_mdao.config.data import SIZING_VARIABLES, cases_dir
+from t2t_mdao.config.data import cases_dir
 from t2t_mdao.config.sizing_case import load_sizing_case
 from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem
+from t2t_mdao.studies.hx_transient import _design_from_record
 
 ORIGINAL_SIZES = cases_dir() / "data" / "hx_sizes_global.json"
 ENGINEERING_SIZES = cases_dir() / "data" / "hx_sizes_global_engineering.json"
 ENGINEERING_CASE = cases_dir() / "hx_sizing_engineering.toml"
 
 
-def _design(record, bounds):
-    """The 11 sizing variables of a ``hx_sizing.json`` design record (units of ``bounds``)."""
-    d = record["design"]
-    out = {var: np.array([d[f"{var.replace('t_f', 'tf')}_{side}_mm"] for side in ("cold", "hot")])
-           for var in SIZING_VARIABLES if var != "L"}
-    out["L"] = np.array(d["L_m"])
-    return out
-
-
 def _evaluate(dp, record, settings, bounds):
     prob = build_hx_sizing_problem(dp, settings, bounds, name=f"hx_{dp.id}_physics_rating")
     prob.setup()
-    for var, val in _design(record, bounds).items():
+    for var, val in _design_from_record(record["design"], bounds).items():
         prob.set_val(var, val, units=bounds.units[var])
     prob.run_model()
     return prob
