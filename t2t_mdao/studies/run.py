@@ -6,6 +6,8 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.constants import SIDES
+from t2t_mdao.components.hx.osf_correlations import MB_RANGE, correlation_range_flags
 from t2t_mdao.config.mission_case import MissionCase, load_mission_case
 from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
 from t2t_mdao.mission.thermal import HX_IDS
@@ -32,6 +34,12 @@ def hx_summary(prob, case):
                       "dP_cold_Pa": float(dP[0]), "dP_hot_Pa": float(dP[1]),
                       "s_cold_mm": float(s[0]), "s_hot_mm": float(s[1]),
                       "L_m": float(prob.get_val(f"pre_mission.design.hx{hx_id}_L", units="m")[0])}
+        # what of the design lies outside the Manglik-Bergles data (fin ratios and the
+        # design-point Reynolds numbers), e.g. ["cold alpha", "hot Re"]
+        flags = correlation_range_flags({n: prob.get_val(f"{g}.{n}") for n in MB_RANGE})
+        out[hx_id]["outside_correlation_range"] = [
+            f"{side} {n}" for n, inside in flags.items() for x, side in enumerate(SIDES)
+            if not inside[x]]
         thermal = prob.thermal
         if thermal is not None and f"hx{hx_id}.mach_out" in thermal.timeseries():
             # the highest core-outlet Mach number of each side over the mission (0 for a

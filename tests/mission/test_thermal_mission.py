@@ -286,6 +286,9 @@ def test_the_summary_reports_each_sides_highest_outlet_mach_number(short_mission
 
     prob, case = short_mission
     hx = hx_summary(prob, case)
+    # the design's range flags (both models): the shipped optima have alpha = s/h below the
+    # data's 0.134 on HX 1's air side (0.83 mm channels, 10.6 mm fins)
+    assert "cold alpha" in hx["1"]["outside_correlation_range"]
     if case.data["hx"]["model"] == "original_lumped":
         assert all("mach_out_max_cold" not in r for r in hx.values())
         return
