@@ -101,7 +101,7 @@ def loss_coefficients(sigma, Re):
     cc, dcc = contraction_coefficient(sigma)
     kd, dkd = momentum_coefficient(Re)
     Kc = (1.0 - 2.0 * cc + cc**2 * (2.0 * kd - 1.0)) / cc**2
-    dKc_dcc = (-2.0 * cc**2 - 2.0 * cc * (1.0 - 2.0 * cc)) / cc**4 + 0.0 * kd
+    dKc_dcc = 2.0 * (cc - 1.0) / cc**3  # K_c = 1/cc**2 - 2/cc + (2 K_d - 1)
     Ke = 1.0 - 2.0 * kd * sigma + sigma**2
     return (Kc, Ke, (dKc_dcc * dcc, 2.0 * dkd),
             (-2.0 * kd + 2.0 * sigma, -2.0 * sigma * dkd))

@@ -12,7 +12,11 @@ import json
 
 import numpy as np
 
-from t2t_mdao.components.hx.compressible import gas_core_march, loss_coefficients
+from t2t_mdao.components.hx.compressible import (
+    DEFAULT_PRESSURE_SEGMENTS,
+    gas_core_march,
+    loss_coefficients,
+)
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.config.data import cases_dir
 from t2t_mdao.config.sizing_case import load_sizing_case
@@ -64,7 +68,8 @@ def rate_original_design(dp, record, settings, bounds):
             one = np.ones(1)
             d, m, _, _, c = gas_core_march(dp.P[i] * one, dp.T_in[i] * one, T_out[i] * one,
                                            G[i] * one, phi[i] * one, Kc[i] * one, Ke[i] * one,
-                                           sigma[i] * one, cp[i] * one, 12)
+                                           sigma[i] * one, cp[i] * one,
+                                           DEFAULT_PRESSURE_SEGMENTS)
             choked[i] = bool(c[0])
             rated[i], mach[i] = (np.nan, np.nan) if choked[i] else (d[0], m[0])
         else:

@@ -25,6 +25,7 @@ def hx_summary(prob, case):
     from t2t_mdao.mission.problem import hx_inputs
 
     points, _, _ = hx_inputs(case)
+    series = prob.thermal.timeseries() if prob.thermal is not None else ()
     out = {}
     for hx_id, dp in points.items():
         g = f"pre_mission.hx{hx_id}"
@@ -40,8 +41,7 @@ def hx_summary(prob, case):
         out[hx_id]["outside_correlation_range"] = [
             f"{side} {n}" for n, inside in flags.items() for x, side in enumerate(SIDES)
             if not inside[x]]
-        thermal = prob.thermal
-        if thermal is not None and f"hx{hx_id}.mach_out" in thermal.timeseries():
+        if f"hx{hx_id}.mach_out" in series:
             # the highest core-outlet Mach number of each side over the mission (0 for a
             # liquid; 1 or more: that side could not pass its flow there)
             mach = _phase_values(prob, case, f"hx{hx_id}_mach_out")
