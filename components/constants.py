@@ -38,10 +38,24 @@ DEFAULT_ETA_0 = 0.8
 DEFAULT_DESIGN_PRESSURE = P_STD
 #: Pressure-drop window of every exchanger side, Pa (docs/model.md §9).
 DP_MIN, DP_MAX = 1.0, 30.0e3
+#: ``original``: the original's sizing (properties at the inlet, viscosity at the film
+#: temperature, each side's flow area on its own, core-friction pressure drop at the inlet
+#: density). ``engineering`` (docs/model.md §7.11): every property at the bulk-mean
+#: temperature (iterated with the outlet temperatures), one stack of both sides' layers with
+#: the plates' resistance (:mod:`~t2t_mdao.components.hx.stack`), the header-to-header
+#: pressure drop with entrance and exit losses, compressible on gas sides
+#: (:mod:`~t2t_mdao.components.hx.compressible`), and the core-outlet Mach number.
+PHYSICS = ("original", "engineering")
+
 #: Largest core-outlet Mach number of a gas side in the engineering sizing: compact cores
 #: are designed well below choking (outlet Mach of 0.2-0.4 is usual practice, Shah & Sekulic
 #: sec. 6.2); 0.5 leaves room for the higher flows and lower pressures off design.
 DEFAULT_MACH_MAX = 0.5
+
+#: Largest pressure ratio of an exchanger's electric cooling-air fan (engineering physics,
+#: docs/model.md §7.11): a single-stage fan; ram-air and ECS fans run at 1.05-1.3, a
+#: transonic single-stage fan near 1.5.
+DEFAULT_FAN_PR_MAX = 1.3
 
 #: Lower heating value of JP-8, J/kg (docs/model.md §8: the default fuel exergy H*).
 LHV_JP8 = 43.2e6

@@ -489,9 +489,9 @@ def _case_file_probes():
         "hx-model-magic": ({"hx.model": "magic"}, "hx.model"),
         "hx-sizing-method-best": ({"hx.sizing_method": "best"}, "hx.sizing_method"),
         "hx-sizing-case-missing": ({"hx.sizing_case": "missing.toml"}, "hx.sizing_case"),
-        "hx-sizing-case-engineering": (
-            {"hx.sizing_case": str(cases_dir() / "hx_sizing_engineering.toml")},
-            "hx_sizing.physics"),
+        "hx-sizing-case-engineering-lumped": (
+            {"hx.sizing_case": str(cases_dir() / "hx_sizing_engineering.toml"),
+             "hx.model": "original_lumped"}, "hx_sizing.physics"),
         "profile-missing": ({"mission.profile": "nope.csv"}, "mission.profile"),
         "thermal-n_axial-zero": ({"thermal.enabled": True, "thermal.n_axial": 0},
                                  "thermal.n_axial"),
@@ -503,6 +503,9 @@ def _case_file_probes():
                                              "thermal.pumping_efficiency": 0.0},
                                             "thermal.pumping_efficiency"),
         "thermal-enabled-string": ({"thermal.enabled": "yes"}, "thermal.enabled"),
+        "thermal-fan-pr-below-one": ({"thermal.enabled": True,
+                                      "thermal.fan_pressure_ratio_max": 0.9},
+                                     "thermal.fan_pressure_ratio_max"),
     }
     probes = [_p(g, f"case-{pid}", run, run_with(edits), frag)
               for pid, (edits, frag) in field_probes.items()]

@@ -40,13 +40,24 @@ FIN_STATIC_INPUTS = {
 }
 
 
-def static_input_table(fin_efficiency="fixed"):
+#: Static inputs of the engineering pressure drop (``physics = "engineering"``, docs/model.md
+#: §7.11): the porosity of each side sets its entrance and exit losses.
+CORE_STATIC_INPUTS = {
+    "sigma": ((2,), None, [0.80, 0.80], "porosity (free-flow to frontal area) of each side"),
+}
+
+
+def static_input_table(fin_efficiency="fixed", physics="original"):
     """The static inputs of a multi-node model: :data:`STATIC_INPUTS`, with the variable fin
-    efficiency ``FIN_STATIC_INPUTS`` in place of ``eta_0``."""
+    efficiency ``FIN_STATIC_INPUTS`` in place of ``eta_0``, and with the engineering
+    physics ``CORE_STATIC_INPUTS``."""
+    table = dict(STATIC_INPUTS)
     if fin_efficiency == "variable":
-        table = {k: v for k, v in STATIC_INPUTS.items() if k != "eta_0"}
-        return {**table, **FIN_STATIC_INPUTS}
-    return dict(STATIC_INPUTS)
+        table = {k: v for k, v in table.items() if k != "eta_0"}
+        table.update(FIN_STATIC_INPUTS)
+    if physics == "engineering":
+        table.update(CORE_STATIC_INPUTS)
+    return table
 
 
 #: Per-node inputs: name -> (shape after num_nodes, units, default, description); ``T0`` is

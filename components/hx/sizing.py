@@ -28,7 +28,13 @@ oversizes the C_max side.
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import DEFAULT_ETA_0, DEFAULT_MATERIAL, MATERIALS, P_STD
+from t2t_mdao.components.constants import (
+    DEFAULT_ETA_0,
+    DEFAULT_MATERIAL,
+    MATERIALS,
+    P_STD,
+    PHYSICS,
+)
 from t2t_mdao.components.hx.compressible import CompressibleCorePressureDrop
 from t2t_mdao.components.hx.geometry import (
     FIN_DIMENSIONS,
@@ -45,14 +51,6 @@ from t2t_mdao.components.properties.fluids import FluidProperties, get_fluid
 #: Sign of the temperature change of each side along the flow: cold heats, hot cools.
 SIDE_SIGN = np.array([1.0, -1.0])
 NTU_SPLITS = ("equal_resistance", "equal_ntu")
-#: ``original``: the original's sizing (properties at the inlet, viscosity at the film
-#: temperature, each side's flow area on its own, core-friction pressure drop at the inlet
-#: density). ``engineering`` (docs/model.md §7.11): every property at the bulk-mean
-#: temperature (iterated with the outlet temperatures), one stack of both sides' layers with
-#: the plates' resistance (:mod:`~t2t_mdao.components.hx.stack`), the header-to-header
-#: pressure drop with entrance and exit losses, compressible on gas sides
-#: (:mod:`~t2t_mdao.components.hx.compressible`), and the core-outlet Mach number.
-PHYSICS = ("original", "engineering")
 
 
 class InfeasibleDutyError(om.AnalysisError):

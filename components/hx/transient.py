@@ -74,7 +74,15 @@ import warnings
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import DEFAULT_MATERIAL, MATERIALS, P_STD, R_AIR, SIDES
+from t2t_mdao.components.constants import (
+    DEFAULT_MATERIAL,
+    MATERIALS,
+    P_STD,
+    PHYSICS,
+    R_AIR,
+    SIDES,
+)
+from t2t_mdao.components.hx.compressible import CompressibleCorePressureDrop
 from t2t_mdao.components.hx.film_correlations import CORRELATIONS, film_coefficient, side_properties
 from t2t_mdao.components.hx.geometry import FIN_EFFICIENCY_MODES, surface_efficiency
 from t2t_mdao.components.hx.interface import (
@@ -767,6 +775,173 @@ class HXOperatingPressureDrop(_HXBase):
         self.sp.assemble(partials, vals)
 
 
+class HXCoreMeans(_HXBase):
+    """What the header-to-header pressure drop of the engineering physics needs of each
+    stream's cells (docs/model.md §7.11): the core-outlet temperature (the stream's last
+    cell), ``c_p`` and density at the mean cell temperature (the density at the inlet
+    pressure: liquid sides), and the cell-mean Fanning friction factor and Reynolds number.
+
+    The cell-mean ``f`` makes the compressible march's total friction ``4 f L / D_h`` equal
+    to the sum of the cells' ``4 f_j (L/n) / D_h``.
+
+    Inputs
+    ------
+    T_fluid, Re : (num_nodes, n_axial, 2), K, dimensionless
+    P_in : (num_nodes, 2), Pa
+    alpha, delta, gamma : (2,), static
+
+    Outputs
+    -------
+    core_T_out, core_cp, core_rho, core_f, core_Re : (num_nodes, 2)
+        K, J/(kg K), kg/m**3, dimensionless, dimensionless
+    """
+
+    def setup(self):
+        nn, n = self._common_setup()
+        ix, sp = self.ix, self.sp
+        self._add_field_input("T_fluid", "K", "cell temperature of each stream")
+        self.add_input("Re", val=1e3 * np.ones((nn, n, 2)),
+                       desc="operating Reynolds number of each cell")
+        self._add_node_input("P_in")
+        for name in ("alpha", "delta", "gamma"):
+            self._add_static_input(name)
+        for name, units, val, desc in (
+                ("core_T_out", "K", T_GUESS, "core-outlet temperature of each stream"),
+                ("core_cp", "J/(kg*K)", 1.0e3, "specific heat at the mean cell temperature"),
+                ("core_rho", "kg/m**3", 1.0, "density at the mean cell temperature and the "
+                                             "inlet pressure"),
+                ("core_f", None, 0.05, "cell-mean Fanning friction factor"),
+                ("core_Re", None, 1.0e3, "cell-mean Reynolds number")):
+            self.add_output(name, val=val * np.ones((nn, 2)), units=units, desc=desc)
+        side, cell = ix.side, ix.cell
+        sp.add("core_T_out", "T_fluid", "last", side[:, 0, :], cell[:, -1, :])
+        for out in ("core_cp", "core_rho"):
+            sp.add(out, "T_fluid", "mean", side, cell)
+        ar = np.arange(2 * nn)
+        sp.add("core_rho", "P_in", "in", ar, ar)
+        for out in ("core_f", "core_Re"):
+            sp.add(out, "Re", "mean", side, cell)
+        for name in ("alpha", "delta", "gamma"):
+            sp.add("core_f", name, "s", ar, ar % 2)
+        sp.declare(self)
+
+    def _eval(self, inputs):
+        ix = self.ix
+        T = inputs["T_fluid"]
+        Tm = np.mean(T, axis=1)
+        cp, dcp = self._cp(Tm)
+        rho = np.empty_like(Tm)
+        drT = np.empty_like(Tm)
+        drP = np.empty_like(Tm)
+        for x, fl in enumerate(self._fl):
+            rho[:, x], drT[:, x], drP[:, x] = fl.rho(Tm[:, x], inputs["P_in"][:, x])
+        Re = inputs["Re"]
+        st = [np.log(inputs[k]) for k in ("alpha", "delta", "gamma")]
+        f, dlnf = blended_power_law([np.log(Re)] + st, MB_F)
+        T_last = T.ravel()[ix.cell[:, -1, :]]
+        return dict(T_last=T_last, cp=cp, dcp=dcp, rho=rho, drT=drT, drP=drP, Re=Re, f=f,
+                    dlnf=dlnf)
+
+    def compute(self, inputs, outputs):
+        ev = self._eval(inputs)
+        outputs["core_T_out"] = ev["T_last"]
+        outputs["core_cp"] = ev["cp"]
+        outputs["core_rho"] = ev["rho"]
+        outputs["core_f"] = np.mean(ev["f"], axis=1)
+        outputs["core_Re"] = np.mean(ev["Re"], axis=1)
+
+    def compute_partials(self, inputs, partials):
+        ev = self._eval(inputs)
+        n = self.ix.n
+        vals = PartialValues()
+        # mean-cell derivatives (the same value for each cell of a side), in the axial
+        # order of the field inputs; ix.cell maps flow cells to them, any order of cells
+        # gives the same mean
+        per_cell = lambda a: np.broadcast_to(a[:, None, :] / n, (a.shape[0], n, 2))  # noqa: E731
+        vals.put("core_T_out", "T_fluid", "last", 1.0)
+        vals.put("core_cp", "T_fluid", "mean", per_cell(ev["dcp"]))
+        vals.put("core_rho", "T_fluid", "mean", per_cell(ev["drT"]))
+        vals.put("core_rho", "P_in", "in", ev["drP"].ravel())
+        Re, f, dlnf = ev["Re"], ev["f"], ev["dlnf"]
+        # the inputs are in axial order: the flow order of the cells does not change a mean
+        vals.put("core_f", "Re", "mean", self.ix.flow(f * dlnf[0] / Re) / n)
+        vals.put("core_Re", "Re", "mean", 1.0 / n)
+        for i, name in enumerate(("alpha", "delta", "gamma"), start=1):
+            vals.put("core_f", name, "s", (np.mean(f * dlnf[i], axis=1)
+                                           / inputs[name]).ravel())
+        self.sp.assemble(partials, vals)
+
+
+class HXHeaderPressures(_HXBase):
+    """Cell pressures that end at the header-to-header drop of the engineering physics.
+
+    The friction march (:class:`HXOperatingPressureDrop`) gives the shape of the pressure
+    along each stream, ``D_j = P_in - P_friction_j``; the compressible header-to-header
+    drop ``dP_core`` (entrance, core, exit: :class:`~t2t_mdao.components.hx.compressible.
+    CompressibleCorePressureDrop`) its end:
+
+        P_fluid_j = P_in - D_j dP_core / D_n.
+
+    The last cell's pressure is then the outlet header's, so the friction entropy of the
+    cells, ``mdot R ln(P_up / P)``, sums to the stream's ``mdot R ln(P_in / P_out)``. The
+    outlet pressure is floored smoothly at 1 kPa (a choked iterate's drop exceeds the inlet
+    pressure, see ``on_choke = "flag"``; a converged mission never is: its domain limits
+    stop a run whose outlet Mach number reaches one).
+
+    Inputs
+    ------
+    P_friction : (num_nodes, n_axial, 2), Pa
+    P_in, dP_core : (num_nodes, 2), Pa
+
+    Outputs
+    -------
+    P_fluid : (num_nodes, n_axial, 2), Pa
+    """
+
+    def setup(self):
+        nn, n = self._common_setup()
+        ix, sp = self.ix, self.sp
+        self._add_field_input("P_friction", "Pa", "pressure at each cell outlet from the "
+                                                  "friction march", P_STD)
+        self._add_node_input("P_in")
+        self.add_input("dP_core", val=np.zeros((nn, 2)), units="Pa",
+                       desc="header-to-header pressure drop of each side")
+        self.add_output("P_fluid", val=P_STD * np.ones((nn, n, 2)), units="Pa", ref=1e5,
+                        desc="pressure at each cell outlet")
+        sp.add("P_fluid", "P_friction", "self", ix.cell, ix.cell)
+        sp.add("P_fluid", "P_friction", "last", ix.cell, ix.cell[:, -1:, :] + 0 * ix.cell)
+        for name in ("P_in", "dP_core"):
+            sp.add("P_fluid", name, "side", ix.cell, ix.side)
+        sp.declare(self)
+
+    def _eval(self, inputs):
+        ix = self.ix
+        Pin = inputs["P_in"][:, None, :]
+        D = Pin - ix.flow(inputs["P_friction"])
+        Dn = D[:, -1:, :]
+        if np.any(np.real(Dn) <= 0.0):
+            raise om.AnalysisError(f"{self.msginfo}: no friction pressure drop along a stream")
+        P_out = Pin - inputs["dP_core"][:, None, :]
+        sp, dsp = softplus(P_out - HXOutletMach.P_FLOOR, HXOutletMach.P_WIDTH)
+        # the drop to the floored outlet pressure, and its derivative by the unfloored one
+        return Pin, D, Dn, Pin - HXOutletMach.P_FLOOR - sp, dsp
+
+    def compute(self, inputs, outputs):
+        Pin, D, Dn, dP, _ = self._eval(inputs)
+        outputs["P_fluid"] = self.ix.axial(Pin - D * dP / Dn)
+
+    def compute_partials(self, inputs, partials):
+        Pin, D, Dn, dP, dsp = self._eval(inputs)
+        r = dP / Dn
+        vals = PartialValues()
+        vals.put("P_fluid", "P_friction", "self", np.broadcast_to(r, D.shape))
+        vals.put("P_fluid", "P_friction", "last", -D * dP / Dn**2)
+        # dP = P_in - P_floor - sp(P_in - dP_core - P_floor): d/dP_in = 1 - dsp, d/ddP_core = dsp
+        vals.put("P_fluid", "P_in", "side", 1.0 - r + D * dP / Dn**2 - D / Dn * (1.0 - dsp))
+        vals.put("P_fluid", "dP_core", "side", -D / Dn * dsp)
+        self.sp.assemble(partials, vals)
+
+
 class HXOutletMach(_HXBase):
     """Mach number at each gas side's core outlet: the choking margin in the mission.
 
@@ -1147,6 +1322,17 @@ class TransientOSFHX(HXModel, om.Group):
         efficiency of each cell's film coefficient; static inputs ``b``, ``t_f``,
         ``phi_fin`` instead of ``eta_0``)
     check_range : bool
+    physics : 'original' (default) or 'engineering'
+        The pressure drop of each stream: the original's core friction at the inlet density
+        (:class:`HXOperatingPressureDrop`, option ``gas_density``), or the header-to-header
+        drop of docs/model.md §7.11 (entrance and exit losses, a compressible core on gas
+        sides, the static input ``sigma``; :class:`HXCoreMeans`,
+        :class:`~t2t_mdao.components.hx.compressible.CompressibleCorePressureDrop`,
+        :class:`HXHeaderPressures`), which raises ``ChokedFlowError`` where a gas side
+        chokes (``on_choke = "raise"``; ``"flag"``: an outlet Mach number above one) and
+        reports the outlet Mach number of the march. Also outputs ``K_c``, ``K_e`` and
+        ``dP_core``.
+    on_choke : 'raise' (default) or 'flag', engineering physics (see ``physics``)
     """
 
     def initialize(self):
@@ -1171,6 +1357,14 @@ class TransientOSFHX(HXModel, om.Group):
                                   "each cell's film coefficient")
         self.options.declare("check_range", default=True, types=bool,
                              desc="raise AnalysisError outside the property fits' range")
+        self.options.declare("on_choke", default="raise", values=("raise", "flag"),
+                             desc="engineering physics: a choked gas side raises "
+                                  "ChokedFlowError, or is flagged by mach_out > 1 (a mission's "
+                                  "Newton iterates through it; its domain limits catch it)")
+        self.options.declare("physics", default="original", values=PHYSICS,
+                             desc="pressure drop: the original's core friction, or the "
+                                  "engineering header-to-header drop (compressible on gas "
+                                  "sides, docs/model.md §7.11)")
 
     def _common(self):
         o = self.options
@@ -1185,7 +1379,8 @@ class TransientOSFHX(HXModel, om.Group):
 
     def static_inputs(self):
         """Names of the static (sizing) inputs this model reads."""
-        return list(static_input_table(self.options["fin_efficiency"]))
+        o = self.options
+        return list(static_input_table(o["fin_efficiency"], o["physics"]))
 
     def steady_state(self, geometry, T_in, mdot, P_in=None, T0=None, return_outputs=False):
         """Steady states for this model's options (see :func:`transient_hx_steady_state`)."""
@@ -1194,7 +1389,7 @@ class TransientOSFHX(HXModel, om.Group):
                                          fluids=o["fluids"], correlation=o["correlation"],
                                          dynamic=o["dynamic"], material=o["material"],
                                          fin_efficiency=o["fin_efficiency"],
-                                         return_outputs=return_outputs)
+                                         physics=o["physics"], return_outputs=return_outputs)
 
     def setup(self):
         c = self._common()
@@ -1204,16 +1399,35 @@ class TransientOSFHX(HXModel, om.Group):
             k_metal=MATERIALS[o["material"]]["k"], **c), promotes=["*"])
         self.add_subsystem("storage", HXStorageRates(material=self.options["material"], **c),
                            promotes=["*"])
-        self.add_subsystem("pressure", HXOperatingPressureDrop(
-            gas_density=self.options["gas_density"], **c), promotes=["*"])
-        self.add_subsystem("outlets", HXOutletsAndDuty(**c), promotes=["*"])
-        self.add_subsystem("mach", HXOutletMach(**c), promotes=["*"])
+        if o["physics"] == "original":
+            self.add_subsystem("pressure", HXOperatingPressureDrop(
+                gas_density=o["gas_density"], **c), promotes=["*"])
+            self.add_subsystem("outlets", HXOutletsAndDuty(**c), promotes=["*"])
+            self.add_subsystem("mach", HXOutletMach(**c), promotes=["*"])
+        else:
+            # the friction march gives the cells' pressure profile and Reynolds numbers; the
+            # compressible header-to-header drop its end and the outlet Mach number
+            self.add_subsystem("pressure", HXOperatingPressureDrop(gas_density="inlet", **c),
+                               promotes_inputs=["*"],
+                               promotes_outputs=[("P_fluid", "P_friction"), "Re"])
+            self.add_subsystem("core_means", HXCoreMeans(**c), promotes=["*"])
+            self.add_subsystem("core_dP", CompressibleCorePressureDrop(
+                num_nodes=c["num_nodes"], gas_sides=tuple(resolve_fluid(f).is_gas
+                                                          for f in c["fluids"]),
+                on_choke=o["on_choke"]),
+                promotes_inputs=["mdot", "P_in", "T_in", "A_c", "D_h", "sigma", "L",
+                                 ("T_out", "core_T_out"), ("cp", "core_cp"),
+                                 ("rho", "core_rho"), ("f", "core_f"), ("Re", "core_Re")],
+                promotes_outputs=[("dP", "dP_core"), "mach_out", "K_c", "K_e"])
+            self.add_subsystem("headers", HXHeaderPressures(**c), promotes=["*"])
+            self.add_subsystem("outlets", HXOutletsAndDuty(**c), promotes=["*"])
         self.add_subsystem("entropy", HXEntropyGeneration(**c), promotes=["*"])
         nn = c["num_nodes"]
         for name, (shape, units, val, _) in NODE_INPUTS.items():
             self.set_input_defaults(name, np.broadcast_to(val, (nn,) + shape).copy(),
                                     units=units)
-        for name, (shape, units, val, _) in static_input_table(o["fin_efficiency"]).items():
+        for name, (shape, units, val, _) in static_input_table(o["fin_efficiency"],
+                                                               o["physics"]).items():
             self.set_input_defaults(name, np.array(val, dtype=float).reshape(shape),
                                     units=units)
         self.set_input_defaults("T_wall", T_GUESS * np.ones((nn, c["n_axial"])), units="K")
@@ -1250,8 +1464,11 @@ class TransientOSFHXSteady(om.Group):
         # leave a round-off floor of 1e-8 to 1e-6 on the residual norm, so no absolute
         # tolerance fits every case: iterate to the floor (bounded) and let the caller check
         # the node energy balances (transient_hx_steady_state does).
-        newton = om.NewtonSolver(solve_subsystems=False, maxiter=12, atol=1e-12, rtol=1e-15,
-                                 iprint=-1, err_on_non_converge=False)
+        # the engineering pressure drop chokes on outputs not yet computed (a first residual
+        # of defaults): one pass through the model before the first residual
+        sub = o.get("physics", "original") == "engineering"
+        newton = om.NewtonSolver(solve_subsystems=sub, max_sub_solves=0, maxiter=12,
+                                 atol=1e-12, rtol=1e-15, iprint=-1, err_on_non_converge=False)
         newton.linesearch = om.BoundsEnforceLS()
         self.nonlinear_solver = newton
         self.linear_solver = om.DirectSolver(assemble_jac=True)
@@ -1262,13 +1479,15 @@ class TransientOSFHXSteady(om.Group):
 _STEADY_CACHE = {}
 
 
-def _steady_problem(m, n_axial, fluids, correlation, dynamic, material, fin_efficiency):
+def _steady_problem(m, n_axial, fluids, correlation, dynamic, material, fin_efficiency,
+                    physics):
     key = (m, n_axial, tuple(resolve_fluid(f) for f in fluids), correlation, dynamic, material,
-           fin_efficiency)
+           fin_efficiency, physics)
     prob = _STEADY_CACHE.get(key)
     if prob is None:
         opts = dict(n_axial=n_axial, fluids=tuple(fluids), correlation=correlation,
-                    dynamic=dynamic, material=material, fin_efficiency=fin_efficiency)
+                    dynamic=dynamic, material=material, fin_efficiency=fin_efficiency,
+                    physics=physics)
         prob = om.Problem(reports=False)
         prob.model.add_subsystem("ss", TransientOSFHXSteady(num_nodes=m, hx_options=opts),
                                  promotes=["*"])
@@ -1284,7 +1503,7 @@ def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
                               n_axial=DEFAULT_N_AXIAL, fluids=("air", "pao"),
                               correlation="manglik_bergles", dynamic=None,
                               material=DEFAULT_MATERIAL, fin_efficiency="fixed",
-                              return_outputs=False):
+                              physics="original", return_outputs=False):
     """Steady state of :class:`TransientOSFHX` for given inlet conditions and geometry.
 
     Solves ``rates = 0`` for every state with :class:`TransientOSFHXSteady` (Newton on the
@@ -1301,7 +1520,7 @@ def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
         defaults (HX 1 of the global sizing).
     T_in, mdot : (2,) or (m, 2) arrays, K and kg/s
     P_in : (2,) or (m, 2) array, Pa (1 atm by default); T0 : float or (m,), K
-    n_axial, fluids, correlation, dynamic, material, fin_efficiency : model options
+    n_axial, fluids, correlation, dynamic, material, fin_efficiency, physics : model options
 
     Returns
     -------
@@ -1323,8 +1542,10 @@ def transient_hx_steady_state(geometry, T_in, mdot, P_in=None, T0=None,
     P_in = np.broadcast_to(np.full(2, P_STD) if P_in is None else np.asarray(P_in, float), (m, 2))
     T0 = np.broadcast_to(288.15 if T0 is None else np.asarray(T0, float), (m,))
     dyn = resolve_dynamic(fluids, dynamic)
-    prob = _steady_problem(m, n_axial, fluids, correlation, dyn, material, fin_efficiency)
-    for name, (shape, units, default, _) in static_input_table(fin_efficiency).items():
+    prob = _steady_problem(m, n_axial, fluids, correlation, dyn, material, fin_efficiency,
+                           physics)
+    for name, (shape, units, default, _) in static_input_table(fin_efficiency,
+                                                               physics).items():
         val = geometry.get(name, default)  # omitted keys: the documented defaults
         prob.set_val(name, np.reshape(np.asarray(val, dtype=float), shape), units=units)
     prob.set_val("T_in", T_in, units="K")

@@ -3,6 +3,7 @@
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.constants import R_AIR
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.smooth import hyperbolic_max, softplus
 from t2t_mdao.components.variables import SHARED_VARIABLES, add_shared_input, add_shared_output
@@ -66,7 +67,9 @@ class SystemsDrag(om.ExplicitComponent):
             partials["drag_systems", n] = inputs["V"]
 
 
-PUMPING_MODES = ("pump", "overboard", "none")
+PUMPING_MODES = ("pump", "overboard", "fan", "none")
+#: Modes of a side whose air leaves overboard, its fan making up what the source lacks.
+FAN_MODES = ("overboard", "fan")
 
 
 class PumpingPower(om.ExplicitComponent):
@@ -75,9 +78,13 @@ class PumpingPower(om.ExplicitComponent):
     Per side, by ``sides``:
 
     * ``'pump'`` (a closed liquid loop): ``mdot dP / (rho eta)``;
-    * ``'overboard'`` (cooling air dumped overboard): a fan supplies what the inlet's
-      pressure above ambient does not, ``mdot smax(dP - (P_in - P_amb), 0) / (rho eta)``
-      (smooth max, 100 Pa wide);
+    * ``'overboard'`` (cooling air dumped overboard, the original's incompressible fan): a
+      fan supplies the pressure rise ``dp = smax(dP - (P_in - P_amb), 0)`` the inlet's
+      pressure above ambient does not, at ``mdot dp / (rho eta)`` (smooth max, 100 Pa wide);
+    * ``'fan'`` (the same fan, compressible: docs/model.md §7.11): the adiabatic work of
+      the pressure ratio ``PR = 1 + dp / P_in``,
+      ``mdot c_p T_in (PR**(R/c_p) - 1) / eta``, which tends to the incompressible form
+      for small rises;
     * ``'none'`` (a stream whose pressure drop is accounted elsewhere, e.g. bleed air
       through the air cycle).
 
@@ -86,17 +93,20 @@ class PumpingPower(om.ExplicitComponent):
     Inputs
     ------
     mdot, dP, T_in, P_in : (nn, 2), kg/s, Pa, K, Pa
-    P_amb : (nn,), Pa (with an 'overboard' side)
+        ``P_in`` is the pressure the source delivers (before a fan).
+    P_amb : (nn,), Pa (with an 'overboard' or 'fan' side)
 
     Outputs
     -------
     P_pumping : (nn,), W, electrical power of the fans and pumps
+    fan_pressure_ratio : (nn,), the fan's ``PR`` (with an 'overboard' or 'fan' side; 1 where
+        the source's pressure suffices)
 
     Options
     -------
     num_nodes : int
     fluids : (cold, hot)
-    sides : (cold, hot) pumping modes
+    sides : (cold, hot) pumping modes, at most one of them a fan
     efficiency : float, fan/pump efficiency (electric to flow work)
     """
 
@@ -106,7 +116,7 @@ class PumpingPower(om.ExplicitComponent):
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
         self.options.declare("fluids", types=tuple, desc="(cold, hot) fluid names")
         self.options.declare("sides", default=("pump", "pump"), types=tuple,
-                             desc="pumping mode of each side: pump, overboard or none")
+                             desc="pumping mode of each side: pump, overboard, fan or none")
         self.options.declare("efficiency", default=0.7, types=float,
                              desc="fan/pump efficiency, electric to flow work")
 
@@ -117,6 +127,14 @@ class PumpingPower(om.ExplicitComponent):
         for m in sides:
             if m not in PUMPING_MODES:
                 raise ValueError(f"{self.msginfo}: pumping mode {m!r}; allowed {PUMPING_MODES}")
+        fans = [j for j, m in enumerate(sides) if m in FAN_MODES]
+        if len(fans) > 1:
+            raise ValueError(f"{self.msginfo}: at most one side may have a fan, got {sides}")
+        for j in fans:
+            if sides[j] == "fan" and not self._fluids[j].is_gas:
+                raise ValueError(f"{self.msginfo}: a fan side must carry a gas, side {j} "
+                                 f"carries {self.options['fluids'][j]}")
+        self._fan = fans[0] if fans else None
         for name, units, val, desc in (("mdot", "kg/s", 1.0, "mass flow"),
                                        ("dP", "Pa", 1e3, "pressure drop"),
                                        ("T_in", "K", 300.0, "inlet temperature"),
@@ -124,8 +142,7 @@ class PumpingPower(om.ExplicitComponent):
             self.add_input(
                 name, val=val * np.ones((nn, 2)), units=units, desc=f"{desc} of each side"
             )
-        self._overboard = "overboard" in sides
-        if self._overboard:
+        if self._fan is not None:
             add_shared_input(self, "P_amb", val=1e5 * np.ones(nn))
         self.add_output("P_pumping", val=np.zeros(nn), units="W", ref=1e3,
                         desc="electrical pumping power of the fans and pumps")
@@ -133,10 +150,24 @@ class PumpingPower(om.ExplicitComponent):
         self._active = active
         rows = np.repeat(np.arange(nn), len(active))
         cols = (2 * np.arange(nn)[:, None] + np.array(active)[None, :]).ravel()
+        ar = np.arange(nn)
         if active:
             self.declare_partials("P_pumping", ["mdot", "dP", "T_in", "P_in"], rows=rows, cols=cols)
-            if self._overboard:
-                self.declare_partials("P_pumping", "P_amb", rows=np.arange(nn), cols=np.arange(nn))
+        if self._fan is not None:
+            self.declare_partials("P_pumping", "P_amb", rows=ar, cols=ar)
+            self.add_output("fan_pressure_ratio", val=np.ones(nn),
+                            desc="pressure ratio of the cooling-air fan (1: not needed)")
+            fan_cols = 2 * ar + self._fan
+            self.declare_partials("fan_pressure_ratio", ["dP", "P_in"], rows=ar, cols=fan_cols)
+            self.declare_partials("fan_pressure_ratio", "P_amb", rows=ar, cols=ar)
+
+    def _fan_head(self, inputs, j):
+        """The fan's pressure rise of side ``j`` and its derivatives (dP, P_in, P_amb)."""
+        P = inputs["P_in"][:, j]
+        x = inputs["dP"][:, j] - (P - inputs["P_amb"])
+        root = np.sqrt(x * x + self._WIDTH**2)
+        dhx = 0.5 * (1.0 + x / root)
+        return 0.5 * (x + root), dhx, -dhx, dhx
 
     def _terms(self, inputs):
         """Per side: power and its derivatives (nn, 2); inactive sides are zero."""
@@ -147,14 +178,13 @@ class PumpingPower(om.ExplicitComponent):
         for j, mode in enumerate(self.options["sides"]):
             if mode == "none":
                 continue
+            if mode == "fan":
+                self._adiabatic_fan(inputs, j, d)
+                continue
             r, drT, drP = self._fluids[j].rho(T[:, j], P[:, j])
             head, dh_ddP, dh_dPin, dh_dPamb = dP[:, j], 1.0, 0.0, 0.0
             if mode == "overboard":
-                x = dP[:, j] - (P[:, j] - inputs["P_amb"])
-                root = np.sqrt(x * x + self._WIDTH**2)
-                head = 0.5 * (x + root)
-                dhx = 0.5 * (1.0 + x / root)
-                dh_ddP, dh_dPin, dh_dPamb = dhx, -dhx, dhx
+                head, dh_ddP, dh_dPin, dh_dPamb = self._fan_head(inputs, j)
             c = m[:, j] / (r * eta)
             p = c * head
             d["p"][:, j] = p
@@ -165,8 +195,30 @@ class PumpingPower(om.ExplicitComponent):
             d["P_amb"][:, j] = c * dh_dPamb
         return d
 
+    def _adiabatic_fan(self, inputs, j, d):
+        """``mdot c_p T (PR**k - 1) / eta``, ``k = R/c_p``, ``PR = 1 + head/P_in``."""
+        T, P, m = inputs["T_in"][:, j], inputs["P_in"][:, j], inputs["mdot"][:, j]
+        eta = self.options["efficiency"]
+        head, dh_ddP, dh_dPin, dh_dPamb = self._fan_head(inputs, j)
+        cp, dcp, _ = self._fluids[j].cp(T)
+        k = R_AIR / cp
+        PR = 1.0 + head / P
+        g = PR**k
+        w = cp * T * (g - 1.0) / eta  # specific electrical work, J/kg
+        dw_dPR = cp * T * k * g / PR / eta
+        dw_dcp = T * (g - 1.0 - k * g * np.log(PR)) / eta
+        d["p"][:, j] = m * w
+        d["mdot"][:, j] = w
+        d["dP"][:, j] = m * dw_dPR * dh_ddP / P
+        d["P_in"][:, j] = m * dw_dPR * (dh_dPin / P - head / P**2)
+        d["P_amb"][:, j] = m * dw_dPR * dh_dPamb / P
+        d["T_in"][:, j] = m * (cp * (g - 1.0) / eta + dw_dcp * dcp)
+
     def compute(self, inputs, outputs):
         outputs["P_pumping"] = np.sum(self._terms(inputs)["p"], axis=1)
+        if self._fan is not None:
+            head = self._fan_head(inputs, self._fan)[0]
+            outputs["fan_pressure_ratio"] = 1.0 + head / inputs["P_in"][:, self._fan]
 
     def compute_partials(self, inputs, partials):
         if not self._active:
@@ -175,8 +227,89 @@ class PumpingPower(om.ExplicitComponent):
         a = self._active
         for name in ("mdot", "dP", "T_in", "P_in"):
             partials["P_pumping", name] = d[name][:, a].ravel()
-        if self._overboard:
+        if self._fan is not None:
             partials["P_pumping", "P_amb"] = np.sum(d["P_amb"], axis=1)
+            j = self._fan
+            head, dh_ddP, dh_dPin, dh_dPamb = self._fan_head(inputs, j)
+            P = inputs["P_in"][:, j]
+            partials["fan_pressure_ratio", "dP"] = dh_ddP / P
+            partials["fan_pressure_ratio", "P_in"] = dh_dPin / P - head / P**2
+            partials["fan_pressure_ratio", "P_amb"] = dh_dPamb / P
+
+
+class CoolingAirFanBalance(om.ImplicitComponent):
+    """Inlet pressure of an exchanger's cooling air, boosted by its fan, for a pressure drop
+    that depends on it (the compressible drop of docs/model.md §7.11).
+
+    The air leaves overboard at ambient pressure, so it must enter at least at
+    ``P_amb + dP(P_hx)``; where the source (ram recovery or fan bleed) gives more, a valve
+    throttles it to the flow the controller sets. The exchanger's inlet pressure is the root
+    of
+
+        R = P_hx - smax(P_source, P_amb + dP(P_hx)) = 0          (100 Pa wide),
+
+    converged with the rest of the mission phase (its Newton solve; the closed form of
+    :class:`CoolingAirFan` holds only for the original's drop at the inlet density). Side 1
+    passes its source pressure through.
+
+    Inputs
+    ------
+    P_port : (nn, 2), Pa, inlet pressures from the source (side 0 the cooling air)
+    dP : (nn, 2), Pa, the exchanger's pressure drops
+    P_amb : (nn,), Pa
+
+    Outputs
+    -------
+    P_hx : (nn, 2), Pa, inlet pressures of the exchanger
+    """
+
+    _WIDTH = 100.0
+
+    def initialize(self):
+        self.options.declare("num_nodes", types=int, desc="number of time nodes")
+
+    def setup(self):
+        nn = self.options["num_nodes"]
+        self.add_input("P_port", val=1e5 * np.ones((nn, 2)), units="Pa",
+                       desc="source inlet pressures")
+        self.add_input("dP", val=1e4 * np.ones((nn, 2)), units="Pa",
+                       desc="exchanger pressure drops")
+        add_shared_input(self, "P_amb", val=1e5 * np.ones(nn))
+        self.add_output("P_hx", val=1.5e5 * np.ones((nn, 2)), units="Pa", ref=1e5, res_ref=1e5,
+                        lower=1.0e3, desc="exchanger inlet pressures (cooling air boosted by "
+                                          "its fan)")
+        ar = np.arange(nn)
+        a2 = np.arange(2 * nn)
+        self.declare_partials("P_hx", "P_hx", rows=a2, cols=a2, val=1.0)
+        self.declare_partials("P_hx", "P_port", rows=a2, cols=a2)
+        self.declare_partials("P_hx", "dP", rows=2 * ar, cols=2 * ar)
+        self.declare_partials("P_hx", "P_amb", rows=2 * ar, cols=ar)
+
+    def _need(self, inputs):
+        return hyperbolic_max(inputs["P_port"][:, 0], inputs["P_amb"] + inputs["dP"][:, 0],
+                              self._WIDTH)
+
+    def apply_nonlinear(self, inputs, outputs, residuals):
+        res = outputs["P_hx"] - inputs["P_port"]
+        res[:, 0] = outputs["P_hx"][:, 0] - self._need(inputs)[0]
+        residuals["P_hx"] = res
+
+    def guess_nonlinear(self, inputs, outputs, residuals):
+        # an inlet pressure at or below the exit's has no flow: start such nodes at the drop
+        # the present iterate gives (the phase's seeds are physical otherwise)
+        P = outputs["P_hx"]
+        bad = np.real(P[:, 0]) <= np.real(inputs["P_amb"])
+        if np.any(bad):
+            P[bad, 0] = np.real(self._need(inputs)[0])[bad]
+        P[:, 1] = inputs["P_port"][:, 1]
+
+    def linearize(self, inputs, outputs, partials):
+        _, da, db = self._need(inputs)
+        d_port = -np.ones_like(inputs["P_port"])
+        d_port[:, 0] = -da
+        partials["P_hx", "P_port"] = d_port.ravel()
+        partials["P_hx", "dP"] = -db
+        partials["P_hx", "P_amb"] = -db
 
 
 class CoolingAirFan(om.ExplicitComponent):

@@ -8,6 +8,7 @@ validated before anything is built or written; a problem is a one-line
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from t2t_mdao.components.constants import DEFAULT_FAN_PR_MAX
 from t2t_mdao.components.propulsion.turbofan import TurbofanParameters
 from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.config.casefile import (
@@ -54,6 +55,11 @@ THERMAL_SCHEMA = {
                          doc="film-coefficient correlation of the transient exchangers"),
     "pumping_efficiency": Field(float, 0.7, lo=0.1, hi=1.0,
                                 doc="fans and pumps that push the streams through the exchangers"),
+    "fan_pressure_ratio_max": Field(float, DEFAULT_FAN_PR_MAX, lo=1.0, hi=3.0,
+                                    doc="largest pressure ratio of a cooling-air fan: a "
+                                        "mission limit and an optimization constraint with "
+                                        "the engineering physics (hx_sizing.physics, "
+                                        "docs/model.md §7.11)"),
     "models": Field(dict, {}, doc="per-HX model overrides: keys the ids of the sizing case's "
                                   "design points, values the models hx.model allows, e.g. "
                                   "{ \"4\" = \"original_lumped\" }"),
@@ -335,12 +341,14 @@ def _check_exchangers(data, base, where):
         points, _, settings = load_sizing_case(sizing_path)
     except UserInputError as exc:
         raise UserInputError(f"{where}hx.sizing_case: {exc}") from None
-    if settings.physics != "original":
-        # the mission's transient exchangers rate their pressure drops with the original
-        # form (docs/model.md §7.8): sizing them with another would mix two physics
-        raise UserInputError(f"{where}hx.sizing_case: hx_sizing.physics = "
-                             f"{settings.physics!r} is not allowed in a mission case yet; "
-                             f"allowed: original (the engineering physics is for t2t size-hx)")
+    if settings.physics == "engineering":
+        # the original's lumped model has no pressure drop of its own to make compressible
+        models = {**{i: h["model"] for i in points}, **data["thermal"]["models"]}
+        lumped = sorted(i for i, m in models.items() if m == "original_lumped")
+        if lumped:
+            raise UserInputError(f"{where}HX {lumped[0]} flies the original_lumped model, "
+                                 f"which needs hx_sizing.physics = 'original' in "
+                                 f"hx.sizing_case; allowed with 'engineering': transient_osf")
     sizes_path = resolve_path(h["sizes"], base, "hx.sizes", where)
     try:
         read_hx_sizes(sizes_path, method=h["sizing_method"], ids=list(points))

@@ -13,6 +13,7 @@ a run, a backed-off iterate in an optimization.
 """
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -27,8 +28,8 @@ class DomainLimit:
     ----------
     series : str
         Timeseries output of the phase (``m_fuel``, ``hx1_T_out``).
-    units : str
-        Units of ``lo`` and ``hi``.
+    units : str or None
+        Units of ``lo`` and ``hi`` (None: a dimensionless output).
     lo, hi : float or None
         The allowed range (inclusive; None: unbounded on that side).
     what : str
@@ -40,20 +41,25 @@ class DomainLimit:
     """
 
     series: str
-    units: str
+    units: Optional[str]
     lo: float = None
     hi: float = None
     what: str = ""
     remedy: str = ""
     column: int = None
 
+    @property
+    def unit_text(self):
+        """`` K`` after a value, nothing for a dimensionless output."""
+        return f" {self.units}" if self.units else ""
+
     def range_text(self):
         """The allowed range as text (``>= 0 kg``, ``220 to 420 K``)."""
         if self.lo is not None and self.hi is not None:
-            return f"{self.lo:g} to {self.hi:g} {self.units}"
+            return f"{self.lo:g} to {self.hi:g}{self.unit_text}"
         if self.lo is not None:
-            return f">= {self.lo:g} {self.units}"
-        return f"<= {self.hi:g} {self.units}"
+            return f">= {self.lo:g}{self.unit_text}"
+        return f"<= {self.hi:g}{self.unit_text}"
 
     def violation(self, values):
         """Index of the first node that violates the limit (non-finite values do), or None."""
@@ -93,5 +99,5 @@ def check_phase(phase, segment, limits):
         value = row[limit.column] if limit.column is not None else row.flat[0]
         raise PhysicalDomainError(
             f"the mission leaves the model's domain in segment {segment.index} "
-            f"({segment.description}) at t = {time[k]:.0f} s: {limit.what} = {value:.6g} "
-            f"{limit.units}, allowed {limit.range_text()}; {limit.remedy}")
+            f"({segment.description}) at t = {time[k]:.0f} s: {limit.what} = {value:.6g}"
+            f"{limit.unit_text}, allowed {limit.range_text()}; {limit.remedy}")

@@ -268,9 +268,10 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, m
     return out
 
 
-def seed_from_predecessor(prob, phase_name, previous, states):
+def seed_from_predecessor(prob, phase_name, previous, states, outputs=()):
     """Set ``states`` at every node of a phase to the converged final state of the phase
-    before it.
+    before it, and so the ODE's implicit ``outputs`` (paths in the ODE) at every node of
+    both its ODE instances (a pressure balance whose default would choke an exchanger).
 
     The mission's signals are continuous across phases, so the end of the previous phase
     lies on the slow manifold of this phase's start: a guess from which its Newton solve
@@ -280,3 +281,8 @@ def seed_from_predecessor(prob, phase_name, previous, states):
         end = prob.get_val(f"traj.phases.{previous}.states:{name}")[-1]
         cur = prob.get_val(f"traj.phases.{phase_name}.states:{name}")
         prob.set_val(f"traj.phases.{phase_name}.states:{name}", np.broadcast_to(end, cur.shape))
+    for path in outputs:
+        end = prob.get_val(f"traj.phases.{previous}.rhs_disc.{path}")[-1]
+        for ode in ("rhs_disc", "rhs_col"):
+            target = f"traj.phases.{phase_name}.{ode}.{path}"
+            prob.set_val(target, np.broadcast_to(end, prob.get_val(target).shape))

@@ -114,14 +114,21 @@ MISSION_LIMITS = {"T_fuel_feed": ("K", 20.0), "T_tank": ("K", 20.0), "T_lca": ("
 
 
 def _add_mission_limits(prob, case):
+    """``limits.<name>.max``: :data:`MISSION_LIMITS` and the thermal physics' own
+    (:meth:`~t2t_mdao.mission.thermal.ThermalSystem.mission_limits`: one column of a
+    two-sided series, e.g. an exchanger's cold-side outlet Mach number)."""
     from t2t_mdao.components.mission_aggregates import MissionMaximum
 
     limits = prob.model.add_subsystem("limits", om.Group())
     sizes = [g.num_nodes for g in phase_grids(case)]
-    for name, (units, rho) in MISSION_LIMITS.items():
-        limits.add_subsystem(name, MissionMaximum(sizes=sizes, units=units, rho=rho, desc=name))
+    series = {name: (name, None, units, rho, name) for name, (units, rho) in MISSION_LIMITS.items()}
+    series.update({name: (lim.series, lim.column, lim.units, lim.rho, lim.what)
+                   for name, lim in prob.thermal.mission_limits().items()})
+    for name, (ts, column, units, rho, what) in series.items():
+        limits.add_subsystem(name, MissionMaximum(sizes=sizes, units=units, rho=rho, desc=what))
         for k, seg in enumerate(case.segments):
-            prob.model.connect(f"traj.{seg.name}.timeseries.{name}", f"limits.{name}.x_{k}")
+            kw = {} if column is None else {"src_indices": om.slicer[:, column:column + 1]}
+            prob.model.connect(f"traj.{seg.name}.timeseries.{ts}", f"limits.{name}.x_{k}", **kw)
 
 
 #: Mission totals of the exergy analysis (``exergy.<name>``, J): timeseries and description.
@@ -247,4 +254,4 @@ def _initialize_thermal(prob, case, thermal, verbose):
     for prev, seg in zip(case.segments, case.segments[1:]):
         newton = getattr(traj.phases, seg.name).nonlinear_solver
         newton.before_solve = partial(seed_from_predecessor, prob, seg.name, prev.name,
-                                      list(thermal.states()))
+                                      list(thermal.states()), thermal.seeded_outputs())

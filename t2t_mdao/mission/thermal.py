@@ -27,11 +27,19 @@ points' cooling-air inlets (270-284 K) are ram-air total temperatures near 20 kf
 The default is therefore ram air; ``cooling_air = "fan_bleed"`` restores the reference.
 """
 
+from typing import NamedTuple, Optional
+
 import openmdao.api as om
 
+from t2t_mdao.components.constants import SIDES
 from t2t_mdao.components.electrical.power_balance import DUTY_LOADS
 from t2t_mdao.components.exergy.balance import SubsystemExergyDestruction
-from t2t_mdao.components.hx.interface import FIN_STATIC_INPUTS, STATIC_INPUTS, SteadyExchanger
+from t2t_mdao.components.hx.interface import (
+    CORE_STATIC_INPUTS,
+    FIN_STATIC_INPUTS,
+    STATIC_INPUTS,
+    SteadyExchanger,
+)
 from t2t_mdao.components.hx.lumped import LumpedHX
 from t2t_mdao.components.hx.transient import TransientOSFHX
 from t2t_mdao.components.thermal.aptms import (
@@ -40,6 +48,7 @@ from t2t_mdao.components.thermal.aptms import (
     aptms_path_constraints,
     aptms_state_info,
 )
+from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.thermal.bleed import BleedConditioning
 from t2t_mdao.components.thermal.ftms import (
     FTMS_ENTROPY_SOURCES,
@@ -48,13 +57,33 @@ from t2t_mdao.components.thermal.ftms import (
     ftms_state_info,
 )
 from t2t_mdao.components.thermal.parameters import ThermalParameters
-from t2t_mdao.components.thermal.systems_power import CoolingAirFan, PumpingPower, SystemsDrag
+from t2t_mdao.components.thermal.systems_power import (
+    CoolingAirFan,
+    CoolingAirFanBalance,
+    PumpingPower,
+    SystemsDrag,
+)
 from t2t_mdao.components.variables import SHARED_VARIABLES
 from t2t_mdao.config.sizing_case import SizingSettings
 from t2t_mdao.mission.builders import SubsystemBuilder
 from t2t_mdao.mission.domain import DomainLimit
 
 HX_IDS = ("1", "2", "3", "4", "5", "6")
+#: KS sharpness of the fan pressure ratio's and the outlet Mach numbers' mission maxima
+#: (their overestimate is below ln(nodes)/rho, ~0.03 for a mission's ~1,000 nodes).
+FAN_PR_SHARPNESS = MACH_SHARPNESS = 200.0
+
+
+class MissionLimit(NamedTuple):
+    """A mission maximum and its limit: the timeseries (and its column, for a (nn, 2)
+    series), units, KS sharpness (1/units), the upper limit, what it is."""
+
+    series: str
+    column: Optional[int]
+    units: Optional[str]
+    rho: float
+    upper: float
+    what: str
 APTMS_HX = ("1", "2", "3")
 FTMS_HX = ("4", "5", "6")
 #: Entropy sources of each thermal subsystem besides its exchangers (promoted ODE outputs).
@@ -103,6 +132,8 @@ class ThermalSystem(SubsystemBuilder):
         self.ipp_loads = DUTY_LOADS + (self.electrical_loads if t["ipp_loads"] == "all" else ())
         self.ipp_rating = t["ipp_generator_rating_W"]
         self.ram = t["cooling_air"] == "ram"
+        #: the exchangers' physics, their sizing case's (docs/model.md §7.11)
+        self.physics = self.sizing.physics
 
     #: electrical loads the thermal systems add to the REPS balance
     electrical_loads = ("P_pump_elec", "P_vcs_elec", "P_hx_pumping")
@@ -118,7 +149,8 @@ class ThermalSystem(SubsystemBuilder):
         return TransientOSFHX(num_nodes=nn, n_axial=self.config["n_axial"], fluids=fl,
                               correlation=self.config["correlation"], state_tags=False,
                               check_range=False, material=self.sizing.material,
-                              fin_efficiency=self.sizing.fin_efficiency)
+                              fin_efficiency=self.sizing.fin_efficiency, physics=self.physics,
+                              on_choke="raise")
 
     @property
     def quasi_steady(self):
@@ -158,7 +190,8 @@ class ThermalSystem(SubsystemBuilder):
     def parameters(self):
         """Static exchanger inputs fed from the pre-mission sizing (see
         :meth:`SubsystemBuilder.parameters`)."""
-        table = {k: (v[0], v[1]) for k, v in {**STATIC_INPUTS, **FIN_STATIC_INPUTS}.items()}
+        table = {k: (v[0], v[1]) for k, v in {**STATIC_INPUTS, **FIN_STATIC_INPUTS,
+                                              **CORE_STATIC_INPUTS}.items()}
         table["m_hx"] = ((1,), "kg")
         out = {}
         for i in HX_IDS:
@@ -184,13 +217,13 @@ class ThermalSystem(SubsystemBuilder):
             names += [f"hx{i}.Q", f"hx{i}.T_out", f"hx{i}.dP", f"hx{i}.Sgen", f"hx{i}.Xdot_des"]
             if self.models[i] == "transient_osf":
                 names.append(f"hx{i}.mach_out")
+            if PUMPING[i][0] == "overboard":
+                names.append(f"hx{i}_fan_pr")
         return names
 
     def domain_limits(self):
         """Every exchanger's outlet temperatures inside their fluids' property fits (the
         components do not check them during the solves: an iterate may step beyond)."""
-        from t2t_mdao.components.properties.fluids import get_fluid
-
         limits = []
         for i in HX_IDS:
             for x, name in enumerate(self.fluids[i]):
@@ -200,12 +233,62 @@ class ThermalSystem(SubsystemBuilder):
                     what=f"the HX {i} {('cold', 'hot')[x]}-side ({name}) outlet temperature",
                     remedy=f"outside the {name} property fit; the exchanger design (hx.sizes) "
                            f"or thermal.parameters drive it there"))
+                if (self.physics == "engineering" and fluid.is_gas
+                        and self.models[i] == "transient_osf"):
+                    limits.append(DomainLimit(
+                        f"hx{i}_mach_out", None, hi=1.0, column=x,
+                        what=f"the HX {i} {SIDES[x]}-side core-outlet Mach number",
+                        remedy=f"the {name} flow chokes in the core: a larger free-flow area "
+                               f"or a shorter core (hx.sizes)"))
         return limits
 
     def path_limits(self):
         """Limits usable as path constraints: ``{ODE output: (lower, upper, units)}``."""
         return {**aptms_path_constraints(self.params.aptms),
                 **ftms_path_constraints(self.params.ftms)}
+
+    def seeded_outputs(self):
+        """Implicit ODE outputs a phase starts from at the previous phase's end: the
+        engineering physics' fan balances (their default could choke an exchanger before
+        the first Newton step)."""
+        if self.physics != "engineering":
+            return []
+        return [f"hx{i}_fan.P_hx" for i in HX_IDS if PUMPING[i][0] == "overboard"]
+
+    def pumping_modes(self, hx_id):
+        """How the streams of an exchanger are driven (:data:`PUMPING`); with the engineering
+        physics the cooling-air fans' work is adiabatic compression (``'fan'``)."""
+        modes = PUMPING[hx_id]
+        if self.physics == "engineering":
+            modes = tuple("fan" if m == "overboard" else m for m in modes)
+        return modes
+
+    def mission_limits(self):
+        """Mission maxima this physics adds to the limits of every thermal run
+        (:data:`~t2t_mdao.mission.problem.MISSION_LIMITS`): ``{name: MissionLimit}``.
+
+        With the engineering physics (docs/model.md §7.11): the pressure ratio of each
+        cooling-air fan, below ``thermal.fan_pressure_ratio_max``, and the core-outlet Mach
+        number of each gas side, below the sizing's ``mach_max``. Both are also constraints
+        of an optimization. The original physics adds none (its fans are unlimited).
+        """
+        if self.physics != "engineering":
+            return {}
+        out = {}
+        for i in HX_IDS:
+            if PUMPING[i][0] == "overboard":
+                out[f"hx{i}_fan_pr"] = MissionLimit(
+                    f"hx{i}_fan_pr", None, None, FAN_PR_SHARPNESS,
+                    self.config["fan_pressure_ratio_max"],
+                    f"HX {i} cooling-air fan pressure ratio")
+            if self.models[i] != "transient_osf":
+                continue
+            for x, fluid in enumerate(self.fluids[i]):
+                if get_fluid(fluid).is_gas:
+                    out[f"hx{i}_mach_{SIDES[x]}"] = MissionLimit(
+                        f"hx{i}_mach_out", x, None, MACH_SHARPNESS, self.sizing.mach_max,
+                        f"HX {i} {SIDES[x]}-side core-outlet Mach number")
+        return out
 
     # ---- the ODE -------------------------------------------------------------------------
     def add_to_ode(self, ode, nn, segment=None):
@@ -237,19 +320,28 @@ class ThermalSystem(SubsystemBuilder):
                 promotes_outputs=state_io if self.quasi_steady else [])
             for port in ("T_in", "mdot"):
                 ode.connect(f"hx{i}_{port}", f"hx{i}.{port}")
-            if PUMPING[i][0] == "overboard":
+            fan = PUMPING[i][0] == "overboard"
+            if fan and self.physics == "engineering":
+                # the compressible drop depends on the inlet pressure: a balance, converged
+                # with the phase
+                ode.add_subsystem(f"hx{i}_fan", CoolingAirFanBalance(num_nodes=nn),
+                                  promotes_inputs=["P_amb"])
+                ode.connect(f"hx{i}.dP", f"hx{i}_fan.dP")
+            elif fan:
                 ode.add_subsystem(f"hx{i}_fan", CoolingAirFan(num_nodes=nn),
                                   promotes_inputs=["P_amb"])
+                ode.connect(f"hx{i}.dP_P_in", f"hx{i}_fan.dP_P_in")
+            if fan:
                 ode.connect(f"hx{i}_P_in", f"hx{i}_fan.P_port")
                 ode.connect(f"hx{i}_fan.P_hx", f"hx{i}.P_in")
-                ode.connect(f"hx{i}.dP_P_in", f"hx{i}_fan.dP_P_in")
             else:
                 ode.connect(f"hx{i}_P_in", f"hx{i}.P_in")
             ode.connect(f"hx{i}.T_out", f"hx{i}_T_out")
             ode.add_subsystem(f"hx{i}_pumping", PumpingPower(
-                num_nodes=nn, fluids=tuple(self.fluids[i]), sides=PUMPING[i],
+                num_nodes=nn, fluids=tuple(self.fluids[i]), sides=self.pumping_modes(i),
                 efficiency=self.config["pumping_efficiency"]),
-                promotes_inputs=["P_amb"] if "overboard" in PUMPING[i] else [])
+                promotes_inputs=["P_amb"] if fan else [],
+                promotes_outputs=[("fan_pressure_ratio", f"hx{i}_fan_pr")] if fan else [])
             for port in ("T_in", "mdot", "P_in"):
                 ode.connect(f"hx{i}_{port}", f"hx{i}_pumping.{port}")
             ode.connect(f"hx{i}.dP", f"hx{i}_pumping.dP")

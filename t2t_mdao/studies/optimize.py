@@ -109,6 +109,9 @@ def constraint_bounds(prob, opt):
     for name, (lo, hi, units) in prob.thermal.path_limits().items():
         if name in MISSION_LIMITS:
             cons[f"limits.{name}.max"] = (lo, hi, units)
+    # the engineering physics' fans and outlet Mach numbers (docs/model.md §7.11)
+    for name, lim in prob.thermal.mission_limits().items():
+        cons[f"limits.{name}.max"] = (None, lim.upper, lim.units)
     return cons
 
 

@@ -47,6 +47,10 @@ def hx_summary(prob, case):
             mach = _phase_values(prob, case, f"hx{hx_id}_mach_out")
             out[hx_id]["mach_out_max_cold"] = float(np.max(mach[:, 0]))
             out[hx_id]["mach_out_max_hot"] = float(np.max(mach[:, 1]))
+        if f"hx{hx_id}_fan_pr" in series:
+            # the highest pressure ratio its cooling-air fan needed (1: ram pressure sufficed)
+            out[hx_id]["fan_pressure_ratio_max"] = float(
+                np.max(_phase_values(prob, case, f"hx{hx_id}_fan_pr")))
     return out
 
 
@@ -67,6 +71,10 @@ def thermal_summary(prob, case):
                      "IPP_TIT": thermal.params.aptms.ipp.TIT_max},
         "ipp_max_speed_rpm": peak("N_ipp", "rpm"),
         "ipp_speed_limit_rpm": thermal.params.aptms.ipp.N_max,
+        # the engineering physics' limits of the fans and outlet Mach numbers
+        **({"fan_pressure_ratio_limit": thermal.config["fan_pressure_ratio_max"],
+            "mach_out_limit": thermal.sizing.mach_max}
+           if thermal.physics == "engineering" else {}),
     }
 
 

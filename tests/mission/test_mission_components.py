@@ -110,6 +110,77 @@ def test_cooling_air_fan():
     assert abs(P - C[1] / P - 2.4e4) < 1.0
 
 
+def test_adiabatic_fan_power():
+    """The engineering physics' fan: the adiabatic work of its pressure ratio, which tends
+    to the incompressible ``mdot dp / (rho eta)`` for a small rise."""
+    from t2t_mdao.components.constants import R_AIR
+    from t2t_mdao.components.properties.fluids import FLUIDS
+    from t2t_mdao.components.thermal.systems_power import PumpingPower
+
+    T, P, P_amb, m, eta = 260.0, 4.0e4, 2.5e4, 3.0, 0.7
+    dP = np.array([2.0e4, 4.0e4, 8.0e4])  # needs 5, 25 and 65 kPa from the fan
+    prob = _run(PumpingPower(num_nodes=3, fluids=("air", "pao"), sides=("fan", "none"),
+                             efficiency=eta),
+                mdot=[[m, 1.0]] * 3, dP=np.stack([dP, np.zeros(3)], axis=1),
+                T_in=[[T, 300.0]] * 3, P_in=[[P, 3.0e5]] * 3, P_amb=P_amb)
+    air = FLUIDS["air"]
+    cp = air.cp(T)[0]
+    x = dP + P_amb - P
+    head = 0.5 * (x + np.sqrt(x * x + 100.0**2))  # the fan's rise, smoothed over 100 Pa
+    PR = 1.0 + head / P
+    # exact adiabatic work of an ideal gas at constant c_p (the fluid's c_p at the inlet)
+    expected = m * cp * T * (PR ** (R_AIR / cp) - 1.0) / eta
+    assert_near_equal(prob["P_pumping"], expected, 1e-6)
+    assert_near_equal(prob["fan_pressure_ratio"], PR, 1e-6)
+    # a small rise (2 kPa at 40 kPa): the incompressible work at the inlet density times
+    # the series of (1 + e)**k - 1 over k e, e = dp/P, k = R/c_p, to its e**2 term (the
+    # next, ~e**3 / 10, is 1e-5 here)
+    small = _run(PumpingPower(num_nodes=1, fluids=("air", "pao"), sides=("fan", "none"),
+                              efficiency=eta),
+                 mdot=[[m, 1.0]], dP=[[P - P_amb + 2000.0, 0.0]], T_in=[[T, 300.0]],
+                 P_in=[[P, 3.0e5]], P_amb=P_amb)
+    dp = 0.5 * (2000.0 + np.sqrt(2000.0**2 + 100.0**2))
+    incompressible = m * dp / (air.rho(T, P)[0] * eta)
+    k, e = R_AIR / cp, dp / P
+    correction = 1.0 + (k - 1.0) * e / 2.0 + (k - 1.0) * (k - 2.0) * e**2 / 6.0
+    assert_near_equal(small["P_pumping"], [incompressible * correction], 3e-5)
+    # a liquid side cannot have a fan
+    with np.testing.assert_raises(ValueError):
+        component_problem(PumpingPower(num_nodes=1, fluids=("pao", "pao"), sides=("fan", "pump")))
+
+
+def test_fan_balance_reproduces_the_closed_form():
+    """With the original's drop at the inlet density, ``dP = C / P_hx``, the fan balance
+    converges (in a Newton solve, as in the mission's phases) to the closed form of
+    CoolingAirFan; its partials are exact."""
+    from t2t_mdao.components.thermal.systems_power import CoolingAirFan, CoolingAirFanBalance
+
+    C = np.array([2.0e4 * 6.0e4, 5.0e4 * 6.0e4])
+    port = [[6.0e4, 3.0e5], [6.0e4, 3.0e5]]
+    closed = _run(CoolingAirFan(num_nodes=2), P_port=port,
+                  dP_P_in=np.stack([C, [1e8, 1e8]], axis=1), P_amb=2.4e4)
+    prob = om.Problem(reports=False)
+    model = prob.model
+    model.add_subsystem("fan", CoolingAirFanBalance(num_nodes=2), promotes=["*"])
+    model.add_subsystem("drop", om.ExecComp("dP = C / P_hx", dP={"shape": (2, 2), "units": "Pa"},
+                                            C={"shape": (2, 2), "units": "Pa**2"},
+                                            P_hx={"shape": (2, 2), "units": "Pa"}),
+                        promotes=["*"])
+    model.nonlinear_solver = om.NewtonSolver(solve_subsystems=False, maxiter=30, atol=1e-9,
+                                             rtol=1e-14, iprint=-1)
+    model.linear_solver = om.DirectSolver()
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("C", np.stack([C, [1e8, 1e8]], axis=1))
+    prob.set_val("P_port", port)
+    prob.set_val("P_amb", 2.4e4)
+    prob.run_model()
+    # both smooth their max over 100 Pa, the closed form on the inlet pressure, the balance
+    # on the exit pressure: they differ by a fraction of a pascal (3e-7 of 60 kPa)
+    assert_near_equal(prob["P_hx"], closed["P_hx"], 5e-6)
+    data = prob.check_partials(method="cs", out_stream=None, includes=["fan"])
+    assert_check_partials(data, atol=1e-10, rtol=1e-10)
+
+
 def test_bleed_conditioning():
     from t2t_mdao.components.properties.fluids import FLUIDS
     from t2t_mdao.components.thermal.bleed import BleedConditioning

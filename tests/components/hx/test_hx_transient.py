@@ -634,3 +634,67 @@ def test_outlet_mach_number_is_the_gas_velocity_over_the_speed_of_sound():
     prob.run_model()
     assert np.all(np.isfinite(prob.get_val("mach_out"))) and np.all(
         prob.get_val("mach_out")[:, 0] > 1.0)
+
+
+# ------------------------------------------------------------------------------------------
+# the engineering pressure drop (docs/model.md §7.11)
+# ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("fluids", [("air", "pao"), ("air", "air"), ("pao", "jp8")])
+def test_engineering_partials_against_complex_step(fluids):
+    # the friction march, the cell means, the compressible header-to-header drop and the
+    # header pressures, at random non-equilibrium states: exact partials (round-off only)
+    nn, n = 3, 4
+    prob = _model_problem(nn, n, fluids=fluids, physics="engineering", on_choke="flag",
+                          fin_efficiency="variable")
+    prob.set_val("sigma", [0.75, 0.8])
+    _random_state(prob, np.random.default_rng(5), nn, n, fluids)
+    prob.run_model()
+    data = prob.check_partials(method="cs", out_stream=None,
+                               excludes=["*heat*", "*storage*", "*entropy*"])
+    assert_check_partials(data, atol=1e-8, rtol=1e-8)
+
+
+def test_engineering_drop_ends_at_the_outlet_header_and_closes_the_entropy():
+    # the cells' pressures end at P_in - dP of the compressible march, so the friction part
+    # of each gas stream's entropy generation is mdot R ln(P_in / P_out) (the terms telescope:
+    # round-off); the air side's drop exceeds the original's core friction by the entrance,
+    # exit and acceleration terms the original leaves out
+    from t2t_mdao.components.constants import R_AIR
+
+    nn, n, fluids = 2, 6, ("air", "pao")
+    T_in, mdot, P_in = [[284.0, 321.0]] * nn, [[1.0, 1.8], [1.2, 1.8]], [[2.0e5, 3.0e5]] * nn
+    out = {ph: transient_hx_steady_state(CONST_GEOM, T_in, mdot, P_in, n_axial=n, fluids=fluids,
+                                         physics=ph, return_outputs=True)["outputs"]
+           for ph in ("original", "engineering")}
+    eng = out["engineering"]
+    P_out = np.array(P_in)[:, 0] - eng["dP"][:, 0]
+    assert_near_equal(eng["Sgen_dP"][:, 0], np.array(mdot)[:, 0] * R_AIR
+                      * np.log(np.array(P_in)[:, 0] / P_out), 1e-10)
+    assert np.all(eng["dP"][:, 0] > out["original"]["dP"][:, 0])
+    # heat transfer does not depend on the pressure: the same duty
+    assert_near_equal(eng["Q"], out["original"]["Q"], 1e-9)
+
+
+def test_engineering_drop_at_low_mach_is_the_incompressible_one_with_its_end_losses():
+    # at 20 bar the gas is incompressible (inlet Mach ~0.02): the header-to-header drop is
+    # the original's core friction plus the end losses G**2/(2 rho) (K_c + K_e) and the
+    # acceleration of the heated gas G**2 (1/rho_out - 1/rho_in), within 0.5 % (the
+    # cell-mean friction factor and density at the mean temperature against the cells' own)
+    from t2t_mdao.components.hx.compressible import loss_coefficients
+
+    nn, n, fluids = 1, 6, ("air", "pao")
+    T_in, mdot, P_in = [[284.0, 321.0]], [[4.0, 1.8]], [[2.0e6, 3.0e5]]
+    geom = dict(CONST_GEOM, sigma=[0.8, 0.8])
+    out = {ph: transient_hx_steady_state(geom, T_in, mdot, P_in, n_axial=n, fluids=fluids,
+                                         physics=ph, return_outputs=True)["outputs"]
+           for ph in ("original", "engineering")}
+    Re = np.mean(out["engineering"]["Re"][0, :, 0])
+    Kc, Ke, _, _ = loss_coefficients(np.array([0.8]), np.array([Re]))
+    T_mean = np.mean(out["engineering"]["T_fluid"][0, :, 0])
+    G = 4.0 / CONST_GEOM["A_c"][0]
+    air = get_fluid("air")
+    end = G**2 / (2.0 * air.rho(T_mean, 2.0e6)[0]) * (Kc[0] + Ke[0])
+    T_out = out["engineering"]["T_out"][0, 0]
+    accel = G**2 * (1.0 / air.rho(T_out, 2.0e6)[0] - 1.0 / air.rho(T_in[0][0], 2.0e6)[0])
+    assert_near_equal(out["engineering"]["dP"][0, 0],
+                      out["original"]["dP"][0, 0] + end + accel, 5e-3)
