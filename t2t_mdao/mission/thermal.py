@@ -42,13 +42,13 @@ from t2t_mdao.components.hx.interface import (
 )
 from t2t_mdao.components.hx.lumped import LumpedHX
 from t2t_mdao.components.hx.transient import TransientOSFHX
+from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.thermal.aptms import (
     APTMS_ENTROPY_SOURCES,
     AptmsGroup,
     aptms_path_constraints,
     aptms_state_info,
 )
-from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.thermal.bleed import BleedConditioning
 from t2t_mdao.components.thermal.ftms import (
     FTMS_ENTROPY_SOURCES,

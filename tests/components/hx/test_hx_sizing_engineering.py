@@ -198,17 +198,20 @@ def test_the_engineering_optima_pass_an_independent_rating(hx_id):
         assert dP <= 30.0e3 * 1.005
 
 
-def test_an_engineering_mission_sizing_case_is_refused_in_a_mission():
-    # a mission sized with the engineering physics would rate its pressure drops with the
-    # original form: the case loader names the field (the CLI's bad-input probes check
-    # the exit code and the one-line message)
+def test_an_engineering_sizing_case_refuses_the_lumped_model_in_a_mission():
+    # the original's lumped model has no pressure drop of its own to make compressible: a
+    # mission that flies it (any exchanger) with an engineering sizing case is refused,
+    # naming the field (the CLI's bad-input probes check the exit code and the message)
     from t2t_mdao.config.mission_case import _check_exchangers
     from t2t_mdao.errors import UserInputError
 
     data = {"hx": {"sizing_case": str(ENGINEERING_CASE), "sizes": "data/hx_sizes_global.json",
-                   "sizing_method": "global"}, "thermal": {"models": {}}}
-    with pytest.raises(UserInputError, match="hx_sizing.physics"):
+                   "sizing_method": "global", "model": "transient_osf"},
+            "thermal": {"models": {"4": "original_lumped"}}}
+    with pytest.raises(UserInputError, match="HX 4 .*hx_sizing.physics"):
         _check_exchangers(data, cases_dir(), "case: ")
+    data["thermal"]["models"] = {}
+    _check_exchangers(data, cases_dir(), "case: ")  # every exchanger multi-node: accepted
 
 
 def test_correlation_range_and_mach_constraints_are_declared_where_they_apply():

@@ -682,7 +682,7 @@ def test_engineering_drop_at_low_mach_is_the_incompressible_one_with_its_end_los
     # cell-mean friction factor and density at the mean temperature against the cells' own)
     from t2t_mdao.components.hx.compressible import loss_coefficients
 
-    nn, n, fluids = 1, 6, ("air", "pao")
+    n, fluids = 6, ("air", "pao")
     T_in, mdot, P_in = [[284.0, 321.0]], [[4.0, 1.8]], [[2.0e6, 3.0e5]]
     geom = dict(CONST_GEOM, sigma=[0.8, 0.8])
     out = {ph: transient_hx_steady_state(geom, T_in, mdot, P_in, n_axial=n, fluids=fluids,
