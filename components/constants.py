@@ -57,5 +57,8 @@ DEFAULT_MACH_MAX = 0.5
 #: transonic single-stage fan near 1.5.
 DEFAULT_FAN_PR_MAX = 1.3
 
+#: Metres per foot (the profile's and the design conditions' altitudes are in ft).
+FT = 0.3048
+
 #: Lower heating value of JP-8, J/kg (docs/model.md §8: the default fuel exergy H*).
 LHV_JP8 = 43.2e6

@@ -536,6 +536,16 @@ def _case_file_probes():
                                 "hx_sizing.pressure_Pa"),
         "design-points-missing": ({"hx_sizing.design_points": "nope.csv"},
                                   "hx_sizing.design_points"),
+        "flight-cooling-air-liquid": ({"hx_sizing.flight_condition.cooling_air_hx": ["4"]},
+                                      "hx_sizing.flight_condition.cooling_air_hx"),
+        "flight-cooling-air-unknown": ({"hx_sizing.flight_condition.cooling_air_hx": ["9"]},
+                                       "hx_sizing.flight_condition.cooling_air_hx"),
+        "flight-no-drop-left": ({"hx_sizing.flight_condition.cooling_air_hx": ["1"],
+                                 "hx_sizing.flight_condition.mach": 0.0,
+                                 "hx_sizing.flight_condition.fan_pressure_ratio": 1.0},
+                                "hx_sizing.flight_condition.fan_pressure_ratio"),
+        "flight-mach-3": ({"hx_sizing.flight_condition.mach": 3.0},
+                          "hx_sizing.flight_condition.mach"),
     }
     probes += [_p(g, f"size-hx-case-{pid}", "size-hx", size_hx_with(edits), frag)
                for pid, (edits, frag) in sizing_probes.items()]

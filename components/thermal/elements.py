@@ -525,6 +525,12 @@ class AeroHeating(om.ExplicitComponent):
         partials["T_rec", "T_amb"] = dTr["T_amb"]
 
 
+def ram_total_pressure(P_amb, mach, recovery):
+    """Pressure an inlet recovers: ``P_amb (1 + eta_r ((1 + 0.2 M**2)**3.5 - 1))``, the share
+    ``eta_r`` of the isentropic dynamic-pressure rise at Mach ``M`` (Pa, as ``P_amb``)."""
+    return P_amb * (1.0 + recovery * ((1.0 + 0.2 * mach**2) ** 3.5 - 1.0))
+
+
 class RamAir(om.ExplicitComponent):
     """Ram air: ``T_t = T_amb (1 + 0.2 M**2)``, ``P = P_amb (1 + eta_r ((1 + 0.2 M**2)**3.5 - 1))``.
 
@@ -559,7 +565,7 @@ class RamAir(om.ExplicitComponent):
         eta = self.options["recovery"]
         th = 1.0 + 0.2 * inputs["mach"] ** 2
         outputs["T_ram"] = inputs["T_amb"] * th
-        outputs["P_ram"] = inputs["P_amb"] * (1.0 + eta * (th**3.5 - 1.0))
+        outputs["P_ram"] = ram_total_pressure(inputs["P_amb"], inputs["mach"], eta)
 
     def compute_partials(self, inputs, partials):
         eta = self.options["recovery"]

@@ -139,6 +139,9 @@ class DesignPoint:
     mdot: np.ndarray  # kg/s
     Q: float  # W
     P: np.ndarray = field(default_factory=lambda: np.full(2, DEFAULT_DESIGN_PRESSURE))  # Pa
+    #: pressure each side must leave at, Pa (NaN: none; ambient for cooling air sized at a
+    #: flight condition, ``[hx_sizing.flight_condition]``)
+    P_exit: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
 
 
 def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressures=None):

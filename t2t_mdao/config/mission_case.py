@@ -8,7 +8,7 @@ validated before anything is built or written; a problem is a one-line
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from t2t_mdao.components.constants import DEFAULT_FAN_PR_MAX
+from t2t_mdao.components.constants import DEFAULT_FAN_PR_MAX, FT
 from t2t_mdao.components.propulsion.turbofan import TurbofanParameters
 from t2t_mdao.components.thermal.parameters import ThermalParameters
 from t2t_mdao.config.casefile import (
@@ -25,8 +25,6 @@ from t2t_mdao.config.drag_polar import check_polar_covers, read_polar_csv
 from t2t_mdao.config.optimize_case import OPTIMIZE_SCHEMA
 from t2t_mdao.config.sizing_case import load_sizing_case
 from t2t_mdao.errors import UserInputError
-
-FT = 0.3048  # m per ft
 
 #: The exchanger models a mission flies (``hx.model``, ``thermal.models``): the transient
 #: offset-strip-fin core, or the original's lumped model.

@@ -10,8 +10,10 @@ from pathlib import Path
 from t2t_mdao.components.constants import (
     DEFAULT_DESIGN_PRESSURE,
     DEFAULT_ETA_0,
+    DEFAULT_FAN_PR_MAX,
     DEFAULT_MACH_MAX,
     DEFAULT_MATERIAL,
+    FT,
     MATERIALS,
 )
 from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS, PHYSICS
@@ -53,6 +55,24 @@ SIZING_SCHEMA = {
                              doc="pressure of gas streams at the design points, Pa"),
     "pressure_Pa": Field(dict, {}, doc="per-HX [P_cold, P_hot] overrides, Pa, each inside the "
                                        "range of gas_pressure_Pa"),
+    "flight_condition": {
+        "cooling_air_hx": Field(list, [], item=str,
+                                doc="exchangers whose cold side is cooling air sized at this "
+                                    "flight condition (e.g. [\"1\", \"2\", \"3\", \"5\"]): "
+                                    "it enters at the ram pressure times the fan's pressure "
+                                    "ratio and must leave at ambient pressure; [] (default): "
+                                    "every gas at gas_pressure_Pa"),
+        "altitude_ft": Field(float, 20000.0, lo=0.0, hi=60000.0,
+                             doc="altitude of the design flight condition, ft (1976 standard "
+                                 "atmosphere)"),
+        "mach": Field(float, 0.75, lo=0.0, hi=2.0, doc="Mach number of the design condition"),
+        "ram_recovery": Field(float, 0.9, lo=0.0, hi=1.0,
+                              doc="share of the isentropic dynamic-pressure rise the cooling-air "
+                                  "inlet recovers"),
+        "fan_pressure_ratio": Field(float, DEFAULT_FAN_PR_MAX, lo=1.0, hi=3.0,
+                                    doc="pressure ratio of the cooling-air fan at the design "
+                                        "condition"),
+    },
     "local": {
         "maxiter": Field(int, 300, lo=1, hi=100000, doc="optimizer iteration limit"),
         "tol": Field(float, 1e-9, lo=0.0, hi=1e-2, lo_open=True, doc="optimizer tolerance"),
@@ -155,4 +175,62 @@ def load_sizing_case(case=None):
     if unknown:
         raise UserInputError(f"{where}hx_sizing.pressure_Pa.{sorted(unknown)[0]} names no HX; "
                              f"allowed ids: {', '.join(points)}")
-    return points, read_bounds(b_path), SizingSettings.from_section(sec)
+    points = at_flight_condition(points, sec["flight_condition"], where)
+    bounds = read_bounds(b_path)
+    for dp in points.values():
+        left = dp.P[0] - dp.P_exit[0]  # NaN unless sized at the flight condition
+        if left <= bounds.dP[0]:
+            raise UserInputError(
+                f"{where}hx_sizing.flight_condition: HX {dp.id}'s cooling air enters at "
+                f"{dp.P[0]:.6g} Pa and leaves at the ambient {dp.P_exit[0]:.6g} Pa, no more "
+                f"than the smallest pressure drop ({bounds.dP[0]:g} Pa); raise "
+                f"hx_sizing.flight_condition.fan_pressure_ratio (allowed 1 to 3)")
+    return points, bounds, SizingSettings.from_section(sec)
+
+
+def standard_atmosphere(altitude_m):
+    """Static temperature (K) and pressure (Pa) of the 1976 US standard atmosphere at a
+    geodetic altitude: dymos' tables, the mission's own atmosphere."""
+    import openmdao.api as om
+    from dymos.models.atmosphere import USatm1976Comp
+
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("atmos", USatm1976Comp(num_nodes=1, h_def="geodetic"),
+                             promotes=["*"])
+    prob.setup()
+    prob.set_val("h", altitude_m, units="m")
+    prob.run_model()
+    return float(prob.get_val("temp", units="K")[0]), float(prob.get_val("pres", units="Pa")[0])
+
+
+def at_flight_condition(points, sec, where=""):
+    """The design points with each cooling-air side of ``sec["cooling_air_hx"]`` at the
+    flight condition of ``[hx_sizing.flight_condition]`` (docs/model.md §7.11): its inlet at
+    the recovered ram pressure times the fan's pressure ratio, its exit at the ambient
+    pressure (``DesignPoint.P_exit``, a limit of its pressure drop). The design-point
+    temperatures stay the table's."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from t2t_mdao.components.properties.fluids import get_fluid
+    from t2t_mdao.components.thermal.elements import ram_total_pressure
+
+    ids = [str(i) for i in sec["cooling_air_hx"]]
+    if not ids:
+        return points
+    for hx_id in ids:
+        if hx_id not in points:
+            raise UserInputError(f"{where}hx_sizing.flight_condition.cooling_air_hx names HX "
+                                 f"{hx_id!r}; allowed ids: {', '.join(points)}")
+        if not get_fluid(points[hx_id].fluids[0]).is_gas:
+            raise UserInputError(f"{where}hx_sizing.flight_condition.cooling_air_hx: the cold "
+                                 f"side of HX {hx_id} is {points[hx_id].fluids[0]}, not a gas; "
+                                 f"allowed: exchangers with a gas cold side")
+    _, P_amb = standard_atmosphere(sec["altitude_ft"] * FT)
+    P_in = ram_total_pressure(P_amb, sec["mach"], sec["ram_recovery"]) * sec["fan_pressure_ratio"]
+    out = dict(points)
+    for hx_id in ids:
+        dp = points[hx_id]
+        out[hx_id] = replace(dp, P=np.array([P_in, dp.P[1]]), P_exit=np.array([P_amb, np.nan]))
+    return out

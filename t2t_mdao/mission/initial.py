@@ -268,10 +268,12 @@ def initial_states(case, thermal, engine_builder, static, x_start, node_times, m
     return out
 
 
-def seed_from_predecessor(prob, phase_name, previous, states, outputs=()):
+def seed_from_predecessor(prob, phase_name, previous, states, outputs=None):
     """Set ``states`` at every node of a phase to the converged final state of the phase
-    before it, and so the ODE's implicit ``outputs`` (paths in the ODE) at every node of
-    both its ODE instances (a pressure balance whose default would choke an exchanger).
+    before it; with ``outputs`` (``{path in the ODE: factor}``) also every output of both
+    its ODE instances, at the previous end's value (times the factor for the paths named:
+    a pressure balance started above its solution, where an exchanger's flow cannot
+    choke), so that the phase's first evaluation sees consistent values, not defaults.
 
     The mission's signals are continuous across phases, so the end of the previous phase
     lies on the slow manifold of this phase's start: a guess from which its Newton solve
@@ -281,8 +283,22 @@ def seed_from_predecessor(prob, phase_name, previous, states, outputs=()):
         end = prob.get_val(f"traj.phases.{previous}.states:{name}")[-1]
         cur = prob.get_val(f"traj.phases.{phase_name}.states:{name}")
         prob.set_val(f"traj.phases.{phase_name}.states:{name}", np.broadcast_to(end, cur.shape))
-    for path in outputs:
-        end = prob.get_val(f"traj.phases.{previous}.rhs_disc.{path}")[-1]
-        for ode in ("rhs_disc", "rhs_col"):
-            target = f"traj.phases.{phase_name}.{ode}.{path}"
-            prob.set_val(target, np.broadcast_to(end, prob.get_val(target).shape))
+    if outputs is not None:
+        _seed_ode_outputs(prob, phase_name, previous, outputs)
+
+
+def _seed_ode_outputs(prob, phase_name, previous, factors):
+    """Every output of the phase's ODE instances at the previous phase's final node (the
+    vectors as they are: the same variable has the same scaling in every phase)."""
+    phases = prob.model.traj.phases
+    src = getattr(phases, previous).rhs_disc
+    lead = len(src.pathname) + 1
+    vec = src._outputs
+    odes = [getattr(getattr(phases, phase_name), name) for name in ("rhs_disc", "rhs_col")]
+    for abs_name in vec._abs_iter():
+        rel = abs_name[lead:]
+        end = np.asarray(vec._abs_get_val(abs_name, flat=False))[-1] * factors.get(rel, 1.0)
+        for ode in odes:
+            target = f"{ode.pathname}.{rel}"
+            shape = np.shape(ode._outputs._abs_get_val(target, flat=False))
+            ode._outputs._abs_set_val(target, np.broadcast_to(end, shape))

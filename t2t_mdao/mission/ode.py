@@ -159,6 +159,11 @@ class T2TMissionODE(om.Group):
             # engine's unconverged residuals and halve every step; the iteration
             # evaluates the model after the step, the step itself need not
             newton.linesearch = FullStep(bound_enforcement="vector")
+            if thermal.physics == "engineering":
+                # a fan balance's iterate below its solution can choke an exchanger's flow
+                # (ChokedFlowError): back off from such a step instead of failing
+                newton.linesearch = ErrorBackoffLS(maxiter=12, retry_on_analysis_error=True,
+                                                   bound_enforcement="vector", iprint=-1)
             self.nonlinear_solver = newton
             self.linear_solver = om.DirectSolver()
         # the couplings between the subsystems, all in one table (same names: by promotion)

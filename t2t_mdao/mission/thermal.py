@@ -72,6 +72,8 @@ HX_IDS = ("1", "2", "3", "4", "5", "6")
 #: KS sharpness of the fan pressure ratio's and the outlet Mach numbers' mission maxima
 #: (their overestimate is below ln(nodes)/rho, ~0.03 for a mission's ~1,000 nodes).
 FAN_PR_SHARPNESS = MACH_SHARPNESS = 200.0
+#: Factor on the previous phase's final fan pressures that starts a phase's fan balances.
+FAN_SEED_MARGIN = 1.25
 
 
 class MissionLimit(NamedTuple):
@@ -248,12 +250,18 @@ class ThermalSystem(SubsystemBuilder):
                 **ftms_path_constraints(self.params.ftms)}
 
     def seeded_outputs(self):
-        """Implicit ODE outputs a phase starts from at the previous phase's end: the
-        engineering physics' fan balances (their default could choke an exchanger before
-        the first Newton step)."""
+        """How a phase starts its ODE outputs (:func:`~t2t_mdao.mission.initial.
+        seed_from_predecessor`): None, at their defaults (the original physics), or all at
+        the previous phase's end with the factors ``{path in the ODE: factor}``. The
+        engineering physics needs the latter: its compressible drops choke on defaults (a
+        cooling flow of the default's size at the default's pressure) at the phase's first
+        evaluation, where there is no iterate to back off to; its fan balances start
+        :data:`FAN_SEED_MARGIN` above the previous end (a start below the solution can
+        choke, one above converges down)."""
         if self.physics != "engineering":
-            return []
-        return [f"hx{i}_fan.P_hx" for i in HX_IDS if PUMPING[i][0] == "overboard"]
+            return None
+        return {f"hx{i}_fan.P_hx": FAN_SEED_MARGIN for i in HX_IDS
+                if PUMPING[i][0] == "overboard"}
 
     def pumping_modes(self, hx_id):
         """How the streams of an exchanger are driven (:data:`PUMPING`); with the engineering

@@ -28,7 +28,8 @@ def max_violation(values, cons):
         for bound, sign in ((lo, -1.0), (hi, 1.0)):
             if bound is None:
                 continue
-            scale = max(abs(bound), 1.0)
+            bound = np.asarray(bound, dtype=float)  # a scalar or one bound per entry
+            scale = np.maximum(np.abs(bound), 1.0)
             worst = max(worst, float(np.max(sign * (v - bound) / scale)))
     return max(worst, 0.0)
 

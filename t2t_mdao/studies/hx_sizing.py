@@ -85,12 +85,17 @@ def build_hx_sizing_problem(dp, settings=None, bounds=None, name=None):
 def sizing_constraints(dp, bounds, settings):
     """The constraints of one exchanger's sizing: ``{output: (lower, upper, units, indices)}``.
 
-    ``dP`` of both sides in the bounds table's window; with the engineering physics the
-    core-outlet Mach number of each gas side at most ``settings.mach_max``; with
-    ``correlation_range = "constrain"`` alpha, delta, gamma and Re of both sides inside
-    ``MB_RANGE``.
+    ``dP`` of both sides in the bounds table's window, and for a side that must leave at a
+    given pressure (``dp.P_exit``: cooling air sized at a flight condition) at most its inlet
+    pressure above it; with the engineering physics the core-outlet Mach number of each gas
+    side at most ``settings.mach_max``; with ``correlation_range = "constrain"`` alpha,
+    delta, gamma and Re of both sides inside ``MB_RANGE``.
     """
-    cons = {"dP": (bounds.dP[0], bounds.dP[1], "Pa", None)}
+    # (load_sizing_case checked that every exit leaves a drop above the window's minimum)
+    exit_limit = np.where(np.isnan(dp.P_exit), np.inf, dp.P - dp.P_exit)
+    upper = bounds.dP[1] if np.all(np.isinf(exit_limit)) else np.minimum(bounds.dP[1],
+                                                                          exit_limit)
+    cons = {"dP": (bounds.dP[0], upper, "Pa", None)}
     if settings.physics == "engineering":
         gas = [i for i, name in enumerate(dp.fluids) if get_fluid(name).is_gas]
         if gas:
@@ -168,6 +173,11 @@ def _rating(prob, settings):
             for i, side in enumerate(SIDES):
                 out[f"{name}_{side}"] = float(val[i])
         out["core"] = core_dimensions(prob, settings.layer_pattern)
+        # the design point's inlet pressures (a flight condition's cooling air: the ram
+        # pressure times the fan's ratio)
+        P = np.array(prob.get_val("P", units="Pa"), dtype=float)
+        for i, side in enumerate(SIDES):
+            out[f"P_in_{side}_Pa"] = float(P[i])
     return out
 
 

@@ -300,38 +300,37 @@ def test_the_summary_reports_each_sides_highest_outlet_mach_number(short_mission
 
 
 def test_engineering_physics_mission_leaves_at_ambient_through_limited_fans():
-    # the first segment (1,000 ft, Mach 0 to 0.8) with the engineering physics (the sizing
-    # case's hx_sizing.physics): compressible header-to-header drops; each cooling-air fan
-    # raises its stream to what leaves the core at ambient pressure (the balance converged
-    # with the phase: within the 100 Pa smoothing of its max), its pressure ratio and the
-    # outlet Mach numbers reported and limited (limits.<name>.max), every second law held
+    # the first two segments of cases/integrated_engineering.toml (the sizing case's
+    # hx_sizing.physics = "engineering"): compressible header-to-header drops; each
+    # cooling-air fan raises its stream to what leaves the core at ambient pressure (the
+    # balance converged with the phase: within the 100 Pa smoothing of its max), its
+    # pressure ratio and the outlet Mach numbers reported and limited (limits.<name>.max);
+    # the second phase starts from the first one's end (every ODE output seeded: its first
+    # evaluation does not choke); every second law held
     from t2t_mdao.studies.run import mission_summary
 
-    data = short_case_data(hx={"sizing_case": "hx_sizing_engineering.toml",
-                               "sizes": "data/hx_sizes_global_engineering.json"})
-    data["mission"]["segments"] = 1
-    prob, case = solved_mission(data)
+    prob, case = solved_mission(short_case_data("integrated_engineering.toml"))
     assert prob.thermal.physics == "engineering"
-    ode = f"traj.phases.{case.segments[0].name}.rhs_disc"
-    P_amb = prob.get_val(f"{ode}.P_amb", units="Pa")
-    for hx_id in ("1", "2", "3", "5"):
-        P_hx = prob.get_val(f"{ode}.hx{hx_id}_fan.P_hx", units="Pa")[:, 0]
-        P_src = prob.get_val(f"{ode}.hx{hx_id}_fan.P_port", units="Pa")[:, 0]
-        dP = prob.get_val(f"{ode}.hx{hx_id}.dP", units="Pa")[:, 0]
-        pr = prob.get_val(f"{ode}.hx{hx_id}_fan_pr")
-        boosted = pr > 1.01
-        assert np.all(np.abs(P_hx - dP - P_amb)[boosted] < 1.0), hx_id
-        assert np.all(P_hx - dP >= P_amb - 1.0), hx_id
-        assert np.max(np.abs(pr - P_hx / P_src)) < 1e-9, hx_id
-        # the KS maximum bounds the largest node from above, by at most ln(nodes)/200
-        top = float(prob.get_val(f"limits.hx{hx_id}_fan_pr.max")[0])
-        assert np.max(pr) <= top <= np.max(pr) + np.log(pr.size * 2) / 200.0, hx_id
-        mach = prob.get_val(f"{ode}.hx{hx_id}.mach_out")
-        assert np.all((mach[:, 0] > 0.0) & (mach[:, 0] < 1.0)), hx_id
-    for hx_id in HX_IDS:
-        assert np.all(prob.get_val(f"{ode}.hx{hx_id}.Sgen") >= 0.0), hx_id
+    for seg in case.segments:
+        ode = f"traj.phases.{seg.name}.rhs_disc"
+        P_amb = prob.get_val(f"{ode}.P_amb", units="Pa")
+        for hx_id in ("1", "2", "3", "5"):
+            P_hx = prob.get_val(f"{ode}.hx{hx_id}_fan.P_hx", units="Pa")[:, 0]
+            P_src = prob.get_val(f"{ode}.hx{hx_id}_fan.P_port", units="Pa")[:, 0]
+            dP = prob.get_val(f"{ode}.hx{hx_id}.dP", units="Pa")[:, 0]
+            pr = prob.get_val(f"{ode}.hx{hx_id}_fan_pr")
+            boosted = pr > 1.01
+            assert np.all(np.abs(P_hx - dP - P_amb)[boosted] < 1.0), hx_id
+            assert np.all(P_hx - dP >= P_amb - 1.0), hx_id
+            assert np.max(np.abs(pr - P_hx / P_src)) < 1e-9, hx_id
+            mach = prob.get_val(f"{ode}.hx{hx_id}.mach_out")
+            assert np.all((mach[:, 0] > 0.0) & (mach[:, 0] < 1.0)), hx_id
+        for hx_id in HX_IDS:
+            assert np.all(prob.get_val(f"{ode}.hx{hx_id}.Sgen") >= 0.0), hx_id
     summary = mission_summary(prob, case, 0.0)
     assert summary["fan_pressure_ratio_limit"] == 1.3 and summary["mach_out_limit"] == 0.5
-    # HX 1's fan needs more than its limit already in this segment (measured 1.45): the
-    # engineering mission reports it, an optimization would have to respect it
-    assert summary["hx"]["1"]["fan_pressure_ratio_max"] > 1.3
+    for hx_id in ("1", "2", "3", "5"):
+        # the KS maximum bounds the largest node from above, by at most ln(nodes)/200
+        top = float(prob.get_val(f"limits.hx{hx_id}_fan_pr.max")[0])
+        peak = summary["hx"][hx_id]["fan_pressure_ratio_max"]
+        assert peak <= top <= peak + np.log(summary["nodes"]) / 200.0, hx_id

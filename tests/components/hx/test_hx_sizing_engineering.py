@@ -15,7 +15,11 @@ from dataclasses import replace
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials, assert_check_totals
+from openmdao.utils.assert_utils import (
+    assert_check_partials,
+    assert_check_totals,
+    assert_near_equal,
+)
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
@@ -26,7 +30,7 @@ from t2t_mdao.components.hx.sizing import HXSizing
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.properties.media import get_medium
 from t2t_mdao.config.data import SIZING_VARIABLES, cases_dir
-from t2t_mdao.config.sizing_case import load_sizing_case
+from t2t_mdao.config.sizing_case import SizingSettings, load_sizing_case
 from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, sizing_constraints
 from t2t_mdao.studies.hx_transient import _design_from_record
 
@@ -287,3 +291,28 @@ def test_a_choked_start_is_left_by_the_local_optimizer(tmp_path):
     assert result["mach_out_cold"] <= settings.mach_max + 1e-6
     shipped = json.loads(ENGINEERING_SIZES.read_text())["2"]["global"]
     assert result["mass_kg"] == pytest.approx(shipped["mass_kg"], rel=1e-6)
+
+
+def test_cooling_air_sized_at_its_flight_condition():
+    # cases/hx_sizing_flight.toml: HX 1, 2, 3 and 5's cooling air enters at the ram pressure
+    # recovered at 20,000 ft and Mach 0.75 times the fan's 1.15 and must leave at the ambient
+    # pressure there; the standard atmosphere against its closed form (troposphere,
+    # geopotential altitude): 1e-4 (dymos' 1976 tables interpolate)
+    from t2t_mdao.components.constants import FT, P_STD
+
+    points, bounds, _ = load_sizing_case(cases_dir() / "hx_sizing_flight.toml")
+    h = 20000.0 * FT
+    H = 6356766.0 * h / (6356766.0 + h)
+    P_amb = P_STD * (1.0 - 2.25577e-5 * H) ** 5.25588
+    P_ram = P_amb * (1.0 + 0.9 * ((1.0 + 0.2 * 0.75**2) ** 3.5 - 1.0))
+    for hx_id in ("1", "2", "3", "5"):
+        dp = points[hx_id]
+        assert_near_equal(dp.P[0], 1.15 * P_ram, 1e-4)
+        assert_near_equal(dp.P_exit[0], P_amb, 1e-4)
+        assert np.isnan(dp.P_exit[1])
+        assert dp.P[1] == P_STD  # the bleed air and PAO sides keep gas_pressure_Pa
+        # the drop left between the fan and the exit, or the window's 30 kPa if smaller
+        upper = sizing_constraints(dp, bounds, SizingSettings(physics="engineering"))["dP"][1]
+        assert_near_equal(upper, [min(30.0e3, dp.P[0] - dp.P_exit[0]), 30.0e3], 1e-12)
+    for hx_id in ("4", "6"):
+        assert np.all(np.isnan(points[hx_id].P_exit)) and np.all(points[hx_id].P == P_STD)
