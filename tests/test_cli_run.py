@@ -119,6 +119,8 @@ def test_compare_tabulates_runs_and_writes_its_files(tmp_path, capsys):
     assert table["runs"] == ["integrated", "opt_fuel"]
     assert table["mission"]["objective (optimized for)"] == [None, "fuel"]
     assert table["hx"]["1"]["dP cold, kPa"] == [30.0, 30.0]
+    # a quantity neither run has (these summaries have no outlet Mach or fan) is left out
+    assert "max fan pressure ratio" not in table["hx"]["1"]
     assert "<table>" in (out / "comparison.html").read_text()
 
 

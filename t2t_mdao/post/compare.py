@@ -32,7 +32,8 @@ HX_ROWS = (("s_cold, mm", "s_cold_mm", "{:.3f}"), ("s_hot, mm", "s_hot_mm", "{:.
            ("L, m", "L_m", "{:.3f}"), ("mass, kg", "mass_kg", "{:.2f}"),
            ("dP cold, kPa", "dP_cold_Pa", "{:.2f}"), ("dP hot, kPa", "dP_hot_Pa", "{:.2f}"),
            ("max outlet Mach cold", "mach_out_max_cold", "{:.3f}"),
-           ("max outlet Mach hot", "mach_out_max_hot", "{:.3f}"))
+           ("max outlet Mach hot", "mach_out_max_hot", "{:.3f}"),
+           ("max fan pressure ratio", "fan_pressure_ratio_max", "{:.3f}"))
 
 
 def _get(d, path):
@@ -78,6 +79,8 @@ def compare_runs(run_dirs, out=None):
         table["hx"][i] = {}
         for label, key, _ in HX_ROWS:
             vals = [_get(r, ("hx", i, key)) for r in runs]
+            if all(v is None for v in vals):
+                continue  # a quantity no run has for this exchanger (a liquid's fan)
             if key.startswith("dP"):
                 vals = [None if v is None else v / 1e3 for v in vals]
             table["hx"][i][label] = vals

@@ -287,3 +287,25 @@ def test_full_optimization_and_second_start(objective, tmp_path):
     second = optimize_case(case, out=tmp_path / "center", start="center")
     assert second["success"], second["message"]
     assert abs(second["final"] - first["final"]) <= 5e-3 * first["final"]
+
+
+def test_the_engineering_optimization_constrains_the_fans_and_the_outlet_mach_numbers():
+    # cases/optimize_fuel_engineering.toml: besides the original's constraints every
+    # cooling-air fan's pressure ratio (at most thermal.fan_pressure_ratio_max) and every gas
+    # side's outlet Mach number (at most the sizing's mach_max), as mission maxima; the
+    # original physics adds neither
+    from t2t_mdao.studies.optimize import constraint_bounds, optimize_settings
+
+    case = load_mission_case(cases_dir() / "optimize_fuel_engineering.toml")
+    prob = build_optimization_problem(case)
+    cons = constraint_bounds(prob, optimize_settings(case))
+    for i in ("1", "2", "3", "5"):
+        assert cons[f"limits.hx{i}_fan_pr.max"] == (None, 1.3, None)
+        assert cons[f"limits.hx{i}_mach_cold.max"] == (None, 0.5, None)
+    for i in ("2", "3"):  # their bleed air
+        assert cons[f"limits.hx{i}_mach_hot.max"] == (None, 0.5, None)
+    assert not any(f"hx{i}_" in n for n in cons for i in ("4", "6"))  # liquids, no fans
+    plain = load_mission_case(cases_dir() / "optimize_fuel.toml")
+    original = build_optimization_problem(plain)
+    assert not any("fan_pr" in n or "_mach_" in n
+                   for n in constraint_bounds(original, optimize_settings(plain)))
