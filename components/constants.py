@@ -57,6 +57,10 @@ DEFAULT_MACH_MAX = 0.5
 #: transonic single-stage fan near 1.5.
 DEFAULT_FAN_PR_MAX = 1.3
 
+#: Share of the isentropic dynamic-pressure rise a ram-air inlet recovers (the mission's
+#: inlets and the cooling air sized at a flight condition).
+DEFAULT_RAM_RECOVERY = 0.9
+
 #: Metres per foot (the profile's and the design conditions' altitudes are in ft).
 FT = 0.3048
 

@@ -21,7 +21,7 @@ rate ``Sgen`` (W/K, >= 0) for the exergy analysis.
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao.components.constants import COLD, HOT
+from t2t_mdao.components.constants import COLD, DEFAULT_RAM_RECOVERY, HOT
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.properties.media import get_medium
 from t2t_mdao.components.variables import SHARED_VARIABLES, add_shared_input, add_shared_output
@@ -549,7 +549,8 @@ class RamAir(om.ExplicitComponent):
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, desc="number of time nodes")
-        self.options.declare("recovery", types=float, default=0.9, desc="ram pressure recovery")
+        self.options.declare("recovery", types=float, default=DEFAULT_RAM_RECOVERY,
+                             desc="ram pressure recovery")
 
     def setup(self):
         nn, ar = _nodes(self)

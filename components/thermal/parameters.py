@@ -39,6 +39,7 @@ APTMS closed-loop modes 22-470 s at 35 kft/M 0.8 and 25-150 s at sea level/M 0.4
 import dataclasses
 from dataclasses import dataclass, fields
 
+from t2t_mdao.components.constants import DEFAULT_RAM_RECOVERY
 from t2t_mdao.components.parameters import (
     EFFICIENCY,
     FRACTION,
@@ -390,8 +391,9 @@ class FtmsPaoParams(_Params):
                                "rho_ref (1.3 x the 2.6185 design flow)", **POSITIVE)
     rho_ref: float = param(1.225, "kg/m**3", "density at which ram_air_max holds (sea-level "
                            "ISA; the duct passes a fixed volume flow)", **POSITIVE)
-    ram_recovery: float = param(0.9, None, "total-pressure recovery of the ram inlet (fraction "
-                                "of the dynamic rise recovered)", **FRACTION)
+    ram_recovery: float = param(DEFAULT_RAM_RECOVERY, None, "total-pressure recovery of the "
+                                "ram inlet (fraction of the dynamic rise recovered)",
+                                **FRACTION)
     controller: PIParams = param(
         doc="PI on the HX 5 ram-air valve (output 0..1), holding the PAO supply temperature (K)",
         default_factory=lambda: PIParams(

@@ -13,6 +13,7 @@ from t2t_mdao.components.constants import (
     DEFAULT_FAN_PR_MAX,
     DEFAULT_MACH_MAX,
     DEFAULT_MATERIAL,
+    DEFAULT_RAM_RECOVERY,
     FT,
     MATERIALS,
 )
@@ -66,7 +67,7 @@ SIZING_SCHEMA = {
                              doc="altitude of the design flight condition, ft (1976 standard "
                                  "atmosphere)"),
         "mach": Field(float, 0.75, lo=0.0, hi=2.0, doc="Mach number of the design condition"),
-        "ram_recovery": Field(float, 0.9, lo=0.0, hi=1.0,
+        "ram_recovery": Field(float, DEFAULT_RAM_RECOVERY, lo=0.0, hi=1.0,
                               doc="share of the isentropic dynamic-pressure rise the cooling-air "
                                   "inlet recovers"),
         "fan_pressure_ratio": Field(float, DEFAULT_FAN_PR_MAX, lo=1.0, hi=3.0,
