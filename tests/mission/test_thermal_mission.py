@@ -320,7 +320,11 @@ def test_engineering_physics_mission_leaves_at_ambient_through_limited_fans():
             dP = prob.get_val(f"{ode}.hx{hx_id}.dP", units="Pa")[:, 0]
             pr = prob.get_val(f"{ode}.hx{hx_id}_fan_pr")
             boosted = pr > 1.01
-            assert np.all(np.abs(P_hx - dP - P_amb)[boosted] < 1.0), hx_id
+            # the smooth max puts the exit above ambient by at most w**2 / (4 x), w = 100 Pa,
+            # x the fan's rise (0.5 Pa for the Newton tolerance)
+            rise = (P_hx - P_src)[boosted]
+            assert np.all(np.abs(P_hx - dP - P_amb)[boosted] < 100.0**2 / (4.0 * rise) + 0.5), \
+                hx_id
             assert np.all(P_hx - dP >= P_amb - 1.0), hx_id
             assert np.max(np.abs(pr - P_hx / P_src)) < 1e-9, hx_id
             mach = prob.get_val(f"{ode}.hx{hx_id}.mach_out")
