@@ -74,18 +74,6 @@ HX_IDS = ("1", "2", "3", "4", "5", "6")
 FAN_PR_SHARPNESS = MACH_SHARPNESS = 200.0
 #: Factor on the previous phase's final fan pressures that starts a phase's fan balances.
 FAN_SEED_MARGIN = 1.25
-
-
-class MissionLimit(NamedTuple):
-    """A mission maximum and its limit: the timeseries (and its column, for a (nn, 2)
-    series), units, KS sharpness (1/units), the upper limit, what it is."""
-
-    series: str
-    column: Optional[int]
-    units: Optional[str]
-    rho: float
-    upper: float
-    what: str
 APTMS_HX = ("1", "2", "3")
 FTMS_HX = ("4", "5", "6")
 #: Entropy sources of each thermal subsystem besides its exchangers (promoted ODE outputs).
@@ -101,6 +89,17 @@ SUBSYSTEM_HX = {"APTMS": APTMS_HX, "FTMS": FTMS_HX}
 PUMPING = {"1": ("overboard", "pump"), "2": ("overboard", "none"), "3": ("overboard", "none"),
            "4": ("pump", "pump"), "5": ("overboard", "pump"), "6": ("pump", "pump")}
 
+
+class MissionLimit(NamedTuple):
+    """A mission maximum and its limit: the timeseries (and its column, for a (nn, 2)
+    series), units, KS sharpness (1/units), the upper limit, what it is."""
+
+    series: str
+    column: Optional[int]
+    units: Optional[str]
+    rho: float
+    upper: float
+    what: str
 
 
 class ThermalSystem(SubsystemBuilder):
