@@ -8,6 +8,7 @@ layer, which documents every case field (``docs/case-reference.md``), knows them
 from t2t_mdao.components.hx.geometry import DESIGN_RANGES
 from t2t_mdao.config.casefile import Field
 from t2t_mdao.config.data import DP_MAX_PA
+from t2t_mdao.config.sizing_case import CORRELATION_RANGE_MODES
 
 OBJECTIVES = ("fuel", "exergy")
 #: Default bounds of each objective (docs/model.md §10.2): fin channel width s (mm), core
@@ -41,4 +42,8 @@ OPTIMIZE_SCHEMA = {
                               "stops"),
     "penalty": Field(float, 0.1, lo=1e-6, hi=1e6, lo_open=False,
                      doc="relative objective penalty of a failed evaluation (back-off)"),
+    "correlation_range": Field(str, "report", choices=CORRELATION_RANGE_MODES,
+                               doc="report whether each exchanger's alpha, delta, gamma and "
+                                   "design-point Re lie in the Manglik-Bergles data, or also "
+                                   "constrain them there (docs/model.md §7.11)"),
 }

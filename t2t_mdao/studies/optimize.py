@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.components.hx.osf_correlations import MB_RANGE
 from t2t_mdao.config.casefile import validate
 from t2t_mdao.config.mission_case import MissionCase, load_mission_case
 from t2t_mdao.config.optimize_case import DEFAULT_BOUNDS, OPTIMIZE_SCHEMA
@@ -112,6 +113,11 @@ def constraint_bounds(prob, opt):
     # the engineering physics' fans and outlet Mach numbers (docs/model.md §7.11)
     for name, lim in prob.thermal.mission_limits().items():
         cons[f"limits.{name}.max"] = (None, lim.upper, lim.units)
+    if opt["correlation_range"] == "constrain":
+        # every exchanger's fin ratios and design-point Re inside the Manglik-Bergles data
+        for i in HX_IDS:
+            for name, (lo, hi) in MB_RANGE.items():
+                cons[f"pre_mission.hx{i}.{name}"] = (lo, hi, None)
     return cons
 
 

@@ -309,3 +309,21 @@ def test_the_engineering_optimization_constrains_the_fans_and_the_outlet_mach_nu
     original = build_optimization_problem(plain)
     assert not any("fan_pr" in n or "_mach_" in n
                    for n in constraint_bounds(original, optimize_settings(plain)))
+
+
+def test_the_correlation_range_can_constrain_the_mission_optimization():
+    # [optimize] correlation_range = "constrain": every exchanger's alpha, delta, gamma and
+    # design-point Re (both sides) inside the Manglik-Bergles data; "report" (the default)
+    # adds none
+    from t2t_mdao.components.hx.osf_correlations import MB_RANGE
+    from t2t_mdao.studies.optimize import constraint_bounds, optimize_settings
+
+    case = load_mission_case(_short(correlation_range="constrain"))
+    prob = build_optimization_problem(case)
+    cons = constraint_bounds(prob, optimize_settings(case))
+    for i in HX_IDS:
+        for name, (lo, hi) in MB_RANGE.items():
+            assert cons[f"pre_mission.hx{i}.{name}"] == (lo, hi, None)
+    plain = load_mission_case(_short())
+    assert not any(k.endswith(".alpha") for k in
+                   constraint_bounds(build_optimization_problem(plain), optimize_settings(plain)))
