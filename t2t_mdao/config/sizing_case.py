@@ -4,8 +4,12 @@ Read by the sizing studies (``t2t size-hx``) and by every mission case, whose ex
 sized at the design points of its sizing case.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+
+import numpy as np
+import openmdao.api as om
+from dymos.models.atmosphere import USatm1976Comp
 
 from t2t_mdao.components.constants import (
     DEFAULT_DESIGN_PRESSURE,
@@ -19,6 +23,8 @@ from t2t_mdao.components.constants import (
 )
 from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS, PHYSICS
 from t2t_mdao.components.hx.stack import DEFAULT_LAYER_PATTERN
+from t2t_mdao.components.properties.fluids import get_fluid
+from t2t_mdao.components.thermal.elements import ram_total_pressure
 from t2t_mdao.config.casefile import Field, case_section, read_toml, resolve_path, validate
 from t2t_mdao.config.data import cases_dir, read_bounds, read_design_points
 from t2t_mdao.errors import UserInputError
@@ -192,9 +198,6 @@ def load_sizing_case(case=None):
 def standard_atmosphere(altitude_m):
     """Static temperature (K) and pressure (Pa) of the 1976 US standard atmosphere at a
     geodetic altitude: dymos' tables, the mission's own atmosphere."""
-    import openmdao.api as om
-    from dymos.models.atmosphere import USatm1976Comp
-
     prob = om.Problem(reports=False)
     prob.model.add_subsystem("atmos", USatm1976Comp(num_nodes=1, h_def="geodetic"),
                              promotes=["*"])
@@ -210,13 +213,6 @@ def at_flight_condition(points, sec, where=""):
     the recovered ram pressure times the fan's pressure ratio, its exit at the ambient
     pressure (``DesignPoint.P_exit``, a limit of its pressure drop). The design-point
     temperatures stay the table's."""
-    from dataclasses import replace
-
-    import numpy as np
-
-    from t2t_mdao.components.properties.fluids import get_fluid
-    from t2t_mdao.components.thermal.elements import ram_total_pressure
-
     ids = [str(i) for i in sec["cooling_air_hx"]]
     if not ids:
         return points
