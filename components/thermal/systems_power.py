@@ -163,11 +163,9 @@ class PumpingPower(om.ExplicitComponent):
 
     def _fan_head(self, inputs, j):
         """The fan's pressure rise of side ``j`` and its derivatives (dP, P_in, P_amb)."""
-        P = inputs["P_in"][:, j]
-        x = inputs["dP"][:, j] - (P - inputs["P_amb"])
-        root = np.sqrt(x * x + self._WIDTH**2)
-        dhx = 0.5 * (1.0 + x / root)
-        return 0.5 * (x + root), dhx, -dhx, dhx
+        x = inputs["dP"][:, j] - (inputs["P_in"][:, j] - inputs["P_amb"])
+        head, dhx, _ = hyperbolic_max(x, 0.0, self._WIDTH)  # smooth max(x, 0)
+        return head, dhx, -dhx, dhx
 
     def _terms(self, inputs):
         """Per side: power and its derivatives (nn, 2); inactive sides are zero."""
