@@ -30,7 +30,7 @@ def _cmd_size_hx(args):
 
     t0 = time.perf_counter()
     size_hx(hx=args.hx, method=args.method, fin_efficiency=args.fin_efficiency, case=args.case,
-            out=args.out, seed=args.seed, verbose=True)
+            out=args.out, seed=args.seed, optimizer=args.optimizer, verbose=True)
     print(f"done in {time.perf_counter() - t0:.1f} s", flush=True)
 
 
@@ -45,7 +45,7 @@ def _cmd_optimize(args):
     from t2t_mdao.studies.optimize import optimize_case
 
     res = optimize_case(args.case, objective=args.objective, out=args.out, start=args.start,
-                        maxiter=args.maxiter, verbose=True)
+                        maxiter=args.maxiter, optimizer=args.optimizer, verbose=True)
     print(format_optimization(res), flush=True)
 
 
@@ -111,6 +111,10 @@ def build_parser():
     p.add_argument("--case", default=None,
                    help="sizing case file (default: the shipped cases/hx_sizing.toml)")
     p.add_argument("--seed", type=int, default=None, help="DOE seed of the global method")
+    p.add_argument("--optimizer", default=None, choices=("slsqp", "ipopt"),
+                   help="gradient optimizer of the local searches: SciPy SLSQP or IPOPT "
+                        "(pyOptSparse's, else cyipopt's: pip install \"t2t-mdao[ipopt]\"); "
+                        "default: pyOptSparse's best when installed, else SLSQP")
     p.add_argument("--out", default=None, help="output folder (default reports/hx_<hx>/)")
     p.set_defaults(func=_cmd_size_hx)
 
@@ -132,6 +136,10 @@ def build_parser():
     p.add_argument("--start", default=None, choices=("individual", "center"),
                    help="start point (default: the case's optimize.start)")
     p.add_argument("--maxiter", type=int, default=None, help="optimizer iterations")
+    p.add_argument("--optimizer", default=None, choices=("slsqp", "ipopt"),
+                   help="SciPy SLSQP with back-off or IPOPT (pyOptSparse's, else cyipopt's: "
+                        "pip install \"t2t-mdao[ipopt]\"); default: the case's "
+                        "optimize.optimizer")
     p.add_argument("--out", default=None,
                    help="output folder (default reports/<case name>_optimized/)")
     p.set_defaults(func=_cmd_optimize)

@@ -252,19 +252,23 @@ def _jsonable(obj):
     return obj
 
 
-def atomic_write_json(path, data):
-    """Write ``data`` as JSON through a temporary file, so a reader never sees half a file."""
+def atomic_write_text(path, text):
+    """Write ``text`` through a temporary file, so a reader never sees half a file."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w") as fh:
-            json.dump(_jsonable(data), fh, indent=2)
-            fh.write("\n")
+            fh.write(text)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+
+
+def atomic_write_json(path, data):
+    """Write ``data`` as JSON through a temporary file, so a reader never sees half a file."""
+    atomic_write_text(path, json.dumps(_jsonable(data), indent=2) + "\n")
 
 
 def read_json_object(path, what, required=()):

@@ -546,6 +546,13 @@ def _case_file_probes():
                                 "hx_sizing.flight_condition.fan_pressure_ratio"),
         "flight-mach-3": ({"hx_sizing.flight_condition.mach": 3.0},
                           "hx_sizing.flight_condition.mach"),
+        "conditions-original-physics": ({"hx_sizing.conditions.table": "conditions.csv"},
+                                        "hx_sizing.conditions.table"),
+        "conditions-table-missing": ({"hx_sizing.physics": "engineering",
+                                      "hx_sizing.conditions.table": "none.csv"},
+                                     "hx_sizing.conditions.table"),
+        "conditions-fan-below-one": ({"hx_sizing.conditions.fan_pressure_ratio": 0.5},
+                                     "hx_sizing.conditions.fan_pressure_ratio"),
     }
     probes += [_p(g, f"size-hx-case-{pid}", "size-hx", size_hx_with(edits), frag)
                for pid, (edits, frag) in sizing_probes.items()]

@@ -685,6 +685,12 @@ class HXSizing(om.Group):
     include_fluid_holdup : bool
     layer_pattern : (int, int)
         Cold and hot layers per repeating cell of the engineering physics' stack.
+    rating : bool
+        Engineering physics only: rate a given stack instead of sizing one. The stack's
+        ``ln_X`` is then a promoted input (the core another condition sized) and the output
+        ``duty_margin`` (``ln UA/UA_required``, >= 0 where the core delivers ``Q``) replaces
+        the solve for ``ln_X``; pressure drops, Mach numbers and mass are those of the given
+        core, with the properties and outlet temperatures of the duty ``Q``.
     """
 
     def initialize(self):
@@ -703,12 +709,17 @@ class HXSizing(om.Group):
                              desc="count the fluid hold-up in m_hx")
         self.options.declare("layer_pattern", default=DEFAULT_LAYER_PATTERN, types=tuple,
                              desc="cold and hot layers per cell of the stack (engineering)")
+        self.options.declare("rating", default=False, types=bool,
+                             desc="rate a given stack (ln_X an input; engineering physics)")
 
     def setup(self):
         opt = self.options
         fluids = tuple(opt["fluids"])
         variable = opt["fin_efficiency"] == "variable"
         engineering = opt["physics"] == "engineering"
+        if opt["rating"] and not engineering:
+            raise ValueError("HXSizing(rating=True) needs physics='engineering': the "
+                             "original's sides are sized on their own, with no common core")
         if engineering:
             self.add_subsystem("bulk", BulkMeanProperties(fluids=fluids), promotes=["*"])
         else:
@@ -730,7 +741,8 @@ class HXSizing(om.Group):
         if engineering:
             self.add_subsystem("stack", StackedCore(
                 layer_pattern=tuple(opt["layer_pattern"]), fin_efficiency=opt["fin_efficiency"],
-                eta_0=float(opt["eta_0"]), k_metal=k_metal), promotes=["*"])
+                eta_0=float(opt["eta_0"]), k_metal=k_metal, rating=opt["rating"]),
+                promotes=["*"])
         else:
             flow_in = ["mdot", "mu", "cp", "k", "D_h", "alpha", "delta", "gamma", "ntu_side",
                        "L"]

@@ -308,6 +308,40 @@ class StackBalance(om.ImplicitComponent):
         partials["ln_X", "UA_required"] = -1.0 / inputs["UA_required"]
 
 
+class DutyMargin(om.ExplicitComponent):
+    """How far a given stack's conductance exceeds what a duty demands.
+
+    ``duty_margin = ln UA - ln UA_required``: zero when the core delivers exactly the duty,
+    positive when it delivers more (a counter-flow core's effectiveness rises monotonically
+    with ``UA``). The residual of :class:`StackBalance` as an output, for a core whose
+    width-cells product is fixed elsewhere (a further operating condition rated on the core
+    that its design point sized, docs/model.md §7.11).
+
+    Inputs
+    ------
+    UA, UA_required : scalar, W/K
+
+    Outputs
+    -------
+    duty_margin : scalar, dimensionless
+    """
+
+    def setup(self):
+        self.add_input("UA", val=500.0, units="W/K", desc="overall conductance of the stack")
+        self.add_input("UA_required", val=500.0, units="W/K",
+                       desc="conductance the duty demands, Ntu C_min")
+        self.add_output("duty_margin", val=0.0,
+                        desc="ln(UA / UA_required): >= 0 where the core delivers the duty")
+        self.declare_partials("duty_margin", ["UA", "UA_required"])
+
+    def compute(self, inputs, outputs):
+        outputs["duty_margin"] = np.log(inputs["UA"]) - np.log(inputs["UA_required"])
+
+    def compute_partials(self, inputs, partials):
+        partials["duty_margin", "UA"] = 1.0 / inputs["UA"]
+        partials["duty_margin", "UA_required"] = -1.0 / inputs["UA_required"]
+
+
 class StackedCore(om.Group):
     """The stacked core's flow areas, film coefficients and conductance, solved for the duty.
 
@@ -317,9 +351,15 @@ class StackedCore(om.Group):
     on ``ln_X`` to 1e-12 (``UA`` is close to a power of ``X``: a handful of iterations; the
     step is bounded to ``-20 <= ln_X <= 10``).
 
+    With ``rating=True`` the core is given instead: ``ln_X`` is a promoted input, nothing is
+    solved, and the output ``duty_margin`` (:class:`DutyMargin`) says whether the core
+    delivers the duty.
+
     Options
     -------
     layer_pattern, fin_efficiency, eta_0, k_metal : as for the components
+    rating : bool
+        Rate a given core (``ln_X`` an input) instead of sizing it for the duty.
     """
 
     def initialize(self):
@@ -331,6 +371,8 @@ class StackedCore(om.Group):
                              desc="overall surface efficiency (fixed mode)")
         self.options.declare("k_metal", default=MATERIALS[DEFAULT_MATERIAL]["k"], types=float,
                              desc="fin and plate conductivity, W/(m K)")
+        self.options.declare("rating", default=False, types=bool,
+                             desc="rate a given core (ln_X an input) instead of sizing it")
 
     def setup(self):
         opt = self.options
@@ -344,6 +386,9 @@ class StackedCore(om.Group):
         self.add_subsystem("overall", OverallConductance(layer_pattern=pattern,
                                                          k_metal=float(opt["k_metal"])),
                            promotes=["*"])
+        if opt["rating"]:
+            self.add_subsystem("margin", DutyMargin(), promotes=["*"])
+            return
         self.add_subsystem("balance", StackBalance(), promotes=["*"])
         # the explicit chain is re-run before every Newton step (solve_subsystems), so that
         # the step acts on ln_X alone and the flow areas stay positive
@@ -359,8 +404,12 @@ class StackedCore(om.Group):
 
         ``UA`` rises monotonically with ``X``, so a bracketed root search over the bounds of
         ``ln_X`` (with the components' own functions) finds it; Newton then only confirms it
-        (and carries a complex-step perturbation, if any, to it).
+        (and carries a complex-step perturbation, if any, to it). A rated core
+        (``rating=True``) has nothing to solve.
         """
+        if self.options["rating"]:
+            return
+
         def real(name):
             return np.real(np.asarray(inputs[name]))
 

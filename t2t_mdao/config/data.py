@@ -12,7 +12,7 @@ its id) and the column.
 
 import csv
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -142,6 +142,40 @@ class DesignPoint:
     #: pressure each side must leave at, Pa (NaN: none; ambient for cooling air sized at a
     #: flight condition, ``[hx_sizing.flight_condition]``)
     P_exit: np.ndarray = field(default_factory=lambda: np.full(2, np.nan))
+    #: which operating condition of the exchanger this is: ``"design"`` (the design-point
+    #: table) or the name of a further condition (``[hx_sizing.conditions]``)
+    condition: str = "design"
+    #: further operating conditions the core this point sizes must also serve (rated on
+    #: that core: ``[hx_sizing.conditions]``), each a DesignPoint of its own
+    conditions: tuple = ()
+
+
+def _operating_point(row, fluids, where, duty):
+    """Inlet temperatures (K), flows (kg/s) and duty (W, column ``duty``) of a table row,
+    checked: temperatures inside the fluids' property ranges, the hot inlet above the cold,
+    a duty below the largest the inlets allow."""
+    T_in = np.array([check_number(row[f"T_{s}_K"], f"T_{s}_K", where)
+                     for s in ("cold", "hot")])
+    mdot = np.array([_positive(row, f"mdot_{s}_kg_s", where, MDOT_MAX)
+                     for s in ("cold", "hot")])
+    Q = _positive(row, duty, where, Q_MAX)
+    for side, name, T in zip(("cold", "hot"), fluids, T_in):
+        fl = FLUIDS[name]
+        if not fl.T_min <= T <= fl.T_max:
+            raise UserInputError(f"{where}T_{side}_K = {T:g} is outside the {name} "
+                                 f"property range; allowed {fl.T_min:g} <= T_{side}_K <= "
+                                 f"{fl.T_max:g}")
+    if T_in[1] <= T_in[0]:
+        raise UserInputError(f"{where}T_hot_K = {T_in[1]:g} must exceed "
+                             f"T_cold_K = {T_in[0]:g}")
+    # the duty's physical limit: no exchanger transfers more than C_min (T_hot - T_cold)
+    cp = np.array([FLUIDS[f].cp(T)[0] for f, T in zip(fluids, T_in)])
+    q_max = float((mdot * cp).min() * (T_in[1] - T_in[0]))
+    if not Q < q_max:
+        raise UserInputError(f"{where}{duty} = {Q:g} is an impossible duty "
+                             f"(effectiveness {Q / q_max:.4g}); allowed 0 < {duty} < "
+                             f"{q_max:.6g} for these inlet temperatures and flows")
+    return T_in, mdot, Q
 
 
 def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressures=None):
@@ -176,27 +210,7 @@ def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressure
                 raise UserInputError(f"{where}{side}_fluid = {name!r} is unknown; "
                                      f"allowed: {', '.join(FLUIDS)}")
             fluids.append(name)
-        T_in = np.array([check_number(row[f"T_{s}_K"], f"T_{s}_K", where)
-                         for s in ("cold", "hot")])
-        mdot = np.array([_positive(row, f"mdot_{s}_kg_s", where, MDOT_MAX)
-                         for s in ("cold", "hot")])
-        Q = _positive(row, "Q_design_W", where, Q_MAX)
-        for side, name, T in zip(("cold", "hot"), fluids, T_in):
-            fl = FLUIDS[name]
-            if not fl.T_min <= T <= fl.T_max:
-                raise UserInputError(f"{where}T_{side}_K = {T:g} is outside the {name} "
-                                     f"property range; allowed {fl.T_min:g} <= T_{side}_K <= "
-                                     f"{fl.T_max:g}")
-        if T_in[1] <= T_in[0]:
-            raise UserInputError(f"{where}T_hot_K = {T_in[1]:g} must exceed "
-                                 f"T_cold_K = {T_in[0]:g}")
-        # the duty's physical limit: no exchanger transfers more than C_min (T_hot - T_cold)
-        cp = np.array([FLUIDS[f].cp(T)[0] for f, T in zip(fluids, T_in)])
-        q_max = float((mdot * cp).min() * (T_in[1] - T_in[0]))
-        if not Q < q_max:
-            raise UserInputError(f"{where}Q_design_W = {Q:g} is an impossible duty "
-                                 f"(effectiveness {Q / q_max:.4g}); allowed 0 < Q_design_W < "
-                                 f"{q_max:.6g} for these inlet temperatures and flows")
+        T_in, mdot, Q = _operating_point(row, fluids, where, "Q_design_W")
         P = np.array(
             [gas_pressure if FLUIDS[f].is_gas else DEFAULT_DESIGN_PRESSURE for f in fluids]
         )
@@ -206,6 +220,68 @@ def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressure
                                     subsystem=row.get("subsystem", ""),
                                     fluids=tuple(fluids), T_in=T_in, mdot=mdot, Q=Q, P=P)
     return points
+
+
+#: Columns of a table of further operating conditions (``[hx_sizing.conditions]``);
+#: ``P_exit_<side>_Pa`` may be blank (a stream with no exit pressure to meet), ``time_s``
+#: (where in a mission the condition was taken) is optional.
+CONDITION_COLUMNS = ("condition", "id", "T_cold_K", "mdot_cold_kg_s", "P_cold_Pa",
+                     "P_exit_cold_Pa", "T_hot_K", "mdot_hot_kg_s", "P_hot_Pa", "P_exit_hot_Pa",
+                     "Q_W")
+
+
+def read_conditions(path, points, pressure_range=(1.0e3, 1.0e7)):
+    """Read and check a table of further operating conditions of the exchangers.
+
+    Each row is one exchanger (``id``, a design point of ``points``, whose fluids it keeps)
+    at one named ``condition``: inlet temperatures, flows and pressures of both streams, the
+    pressure a stream must leave at (``P_exit_<side>_Pa``: ambient for cooling air dumped
+    overboard; blank for none) and the duty ``Q_W`` the core must deliver there
+    (docs/model.md §7.11, sizing over several conditions).
+
+    Parameters
+    ----------
+    path : path-like
+    points : dict of DesignPoint
+        The design points, for the ids and fluids.
+    pressure_range : (float, float)
+        Allowed inlet pressures, Pa.
+
+    Returns
+    -------
+    dict
+        ``{id: [DesignPoint, ...]}`` in file order, ``DesignPoint.condition`` the row's name.
+    """
+    path = Path(path)
+    out = {}
+    lo, hi = pressure_range
+    for row in read_csv(path, required=CONDITION_COLUMNS):
+        hx_id, name = row["id"], row["condition"]
+        where = f"{path}: condition {name!r}, hx {hx_id}: "
+        if hx_id not in points:
+            raise UserInputError(f"{where}id {hx_id!r} names no exchanger of the design "
+                                 f"points; allowed ids: {', '.join(points)}")
+        if not name or not name.isidentifier():
+            raise UserInputError(f"{where}condition {name!r} is not a name; allowed: letters, "
+                                 f"digits and underscores, not starting with a digit")
+        if name == "design" or any(c.condition == name for c in out.get(hx_id, [])):
+            raise UserInputError(f"{where}condition {name!r} appears twice for this exchanger "
+                                 f"(or is the reserved name 'design'); names must be unique")
+        dp = points[hx_id]
+        T_in, mdot, Q = _operating_point(row, dp.fluids, where, "Q_W")
+        P = np.array([check_number(row[f"P_{s}_Pa"], f"P_{s}_Pa", where, lo, hi)
+                      for s in ("cold", "hot")])
+        P_exit = np.full(2, np.nan)
+        for i, side in enumerate(("cold", "hot")):
+            key = f"P_exit_{side}_Pa"
+            if row[key]:
+                # at most the inlet pressure (a fan may raise the inlet: the sizing case
+                # checks that a drop is left after it)
+                P_exit[i] = check_number(row[key], key, where, 0.0, float(P[i]), lo_open=True)
+        out.setdefault(hx_id, []).append(replace(dp, T_in=T_in, mdot=mdot, Q=Q, P=P,
+                                                 P_exit=P_exit, condition=name,
+                                                 conditions=()))
+    return out
 
 
 @dataclass

@@ -25,7 +25,8 @@ OPTIMIZE_SCHEMA = {
                        "its bounds with the longest L at 90 % of the pressure-drop limit"),
     "optimizer": Field(str, "auto", choices=("auto", "SLSQP", "IPOPT", "SNOPT"),
                        doc="auto: SNOPT or IPOPT when pyOptSparse has them, else SciPy SLSQP "
-                           "(with back-off); IPOPT/SNOPT need pyOptSparse"),
+                           "(with back-off); IPOPT: pyOptSparse's, else cyipopt's (pip "
+                           "install \"t2t-mdao[ipopt]\"); SNOPT needs pyOptSparse"),
     "maxiter": Field(int, 50, lo=1, hi=1000, doc="optimizer iterations"),
     "tol": Field(float, 1e-6, lo=1e-12, hi=1e-2,
                  doc="optimizer tolerance on the scaled objective (1e4 kg of fuel, 500 GJ)"),

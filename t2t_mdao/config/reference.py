@@ -274,7 +274,8 @@ SIZING_INTRO = """\
 accepted: its `name` (default `"hx_sizing"`) follows the rule of a mission case's `case.name`,
 its `description` is free text. Data files are named relative to the case file; every bound
 and start of the bounds table lies inside the physical range of its variable
-(`t2t_mdao.components.hx.geometry.DESIGN_RANGES`).
+(`t2t_mdao.components.hx.geometry.DESIGN_RANGES`). A sizing case builds on another with
+`include = "other.toml"`, as a mission case does.
 """
 
 THERMAL_INTRO = """\

@@ -6,6 +6,7 @@ sized at the design points of its sizing case.
 
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Optional
 
 import numpy as np
 import openmdao.api as om
@@ -25,8 +26,15 @@ from t2t_mdao.components.hx.sizing import FIN_EFFICIENCY_MODES, NTU_SPLITS, PHYS
 from t2t_mdao.components.hx.stack import DEFAULT_LAYER_PATTERN
 from t2t_mdao.components.properties.fluids import get_fluid
 from t2t_mdao.components.thermal.elements import ram_total_pressure
-from t2t_mdao.config.casefile import Field, case_section, read_toml, resolve_path, validate
-from t2t_mdao.config.data import cases_dir, read_bounds, read_design_points
+from t2t_mdao.config.casefile import (
+    Field,
+    case_section,
+    read_toml,
+    resolve_includes,
+    resolve_path,
+    validate,
+)
+from t2t_mdao.config.data import cases_dir, read_bounds, read_conditions, read_design_points
 from t2t_mdao.errors import UserInputError
 
 #: Case-file schema of the ``[hx_sizing]`` section (all optional).
@@ -47,9 +55,9 @@ SIZING_SCHEMA = {
     "correlation_range": Field(str, "report", choices=CORRELATION_RANGE_MODES,
                                doc="report the Manglik-Bergles range flags, or also constrain "
                                    "alpha, delta, gamma and Re to the range"),
-    "design_points": Field(str, "data/hx_design_points.csv",
+    "design_points": Field(str, "data/hx_design_points.csv", path=True,
                            doc="CSV of design points, relative to the case file"),
-    "bounds": Field(str, "data/hx_bounds.csv", doc="CSV of bounds and start point"),
+    "bounds": Field(str, "data/hx_bounds.csv", path=True, doc="CSV of bounds and start point"),
     "fin_efficiency": Field(str, "fixed", choices=FIN_EFFICIENCY_MODES,
                             doc="fixed eta_0 or straight-fin efficiency (docs/model.md §7.5)"),
     "eta_0": Field(float, DEFAULT_ETA_0, lo=0.0, hi=1.0, lo_open=True,
@@ -79,6 +87,18 @@ SIZING_SCHEMA = {
         "fan_pressure_ratio": Field(float, DEFAULT_FAN_PR_MAX, lo=1.0, hi=3.0,
                                     doc="pressure ratio of the cooling-air fan at the design "
                                         "condition"),
+    },
+    "conditions": {
+        "table": Field(str, "", path=True,
+                       doc="CSV of further operating conditions each exchanger's core must "
+                           "also serve, relative to the case file (columns: condition, id, "
+                           "inlet T, flow and P of both sides, exit pressures, duty Q_W; "
+                           "docs/model.md §7.11); \"\" (default): the design point alone. "
+                           "Engineering physics only"),
+        "fan_pressure_ratio": Field(float, DEFAULT_FAN_PR_MAX, lo=1.0, hi=3.0,
+                                    doc="pressure ratio of the cooling-air fan at those "
+                                        "conditions: it raises the inlet pressure of every "
+                                        "side that must leave at an exit pressure"),
     },
     "local": {
         "maxiter": Field(int, 300, lo=1, hi=100000, doc="optimizer iteration limit"),
@@ -118,6 +138,9 @@ class SizingSettings:
     starts: int = 12
     seed: int = 0
     criterion: str = "maximin"
+    #: gradient optimizer of the local searches (``t2t size-hx --optimizer``): a name of
+    #: :func:`~t2t_mdao.studies.drivers.make_optimizer_driver`, None for its default
+    optimizer: Optional[str] = None
 
     @classmethod
     def from_section(cls, sec):
@@ -165,6 +188,7 @@ def load_sizing_case(case=None):
         data, base, where = case, Path.cwd(), "case: "
     else:
         data, base, where = read_toml(case), Path(case).parent, f"{case}: "
+    data = resolve_includes(data, base, {"hx_sizing": SIZING_SCHEMA}, where)
     extra = set(data) - {"hx_sizing", "case"}
     if extra:
         raise UserInputError(f"{where}{sorted(extra)[0]} is not a known section; "
@@ -183,16 +207,49 @@ def load_sizing_case(case=None):
         raise UserInputError(f"{where}hx_sizing.pressure_Pa.{sorted(unknown)[0]} names no HX; "
                              f"allowed ids: {', '.join(points)}")
     points = at_flight_condition(points, sec["flight_condition"], where)
+    if sec["conditions"]["table"]:
+        points = with_conditions(points, sec, base, where)
     bounds = read_bounds(b_path)
     for dp in points.values():
-        left = dp.P[0] - dp.P_exit[0]  # NaN unless sized at the flight condition
+        for point in (dp,) + dp.conditions:
+            _check_exit_drop(point, bounds, sec, where)
+    return points, bounds, SizingSettings.from_section(sec)
+
+
+def _check_exit_drop(dp, bounds, sec, where):
+    """A side that must leave at an exit pressure leaves more than the smallest drop."""
+    section = "flight_condition" if dp.condition == "design" else "conditions"
+    for i, side in enumerate(("cold", "hot")):
+        left = dp.P[i] - dp.P_exit[i]  # NaN where there is no exit pressure
         if left <= bounds.dP[0]:
             raise UserInputError(
-                f"{where}hx_sizing.flight_condition: HX {dp.id}'s cooling air enters at "
-                f"{dp.P[0]:.6g} Pa and leaves at the ambient {dp.P_exit[0]:.6g} Pa, no more "
-                f"than the smallest pressure drop ({bounds.dP[0]:g} Pa); raise "
-                f"hx_sizing.flight_condition.fan_pressure_ratio (allowed 1 to 3)")
-    return points, bounds, SizingSettings.from_section(sec)
+                f"{where}hx_sizing.{section}: HX {dp.id}'s {side} stream at the "
+                f"{dp.condition} condition enters at {dp.P[i]:.6g} Pa and leaves at "
+                f"{dp.P_exit[i]:.6g} Pa, no more than the smallest pressure drop "
+                f"({bounds.dP[0]:g} Pa); raise hx_sizing.{section}.fan_pressure_ratio "
+                f"(allowed 1 to 3)")
+
+
+def with_conditions(points, sec, base, where=""):
+    """The design points with the further operating conditions of
+    ``[hx_sizing.conditions]`` (:func:`~t2t_mdao.config.data.read_conditions`) as their
+    ``conditions``; the fan's ``fan_pressure_ratio`` raises the inlet pressure of every side
+    that must leave at an exit pressure (cooling air dumped overboard)."""
+    if sec["physics"] != "engineering":
+        raise UserInputError(f"{where}hx_sizing.conditions.table needs hx_sizing.physics = "
+                             f"\"engineering\" (the original's sides are sized on their own, "
+                             f"with no common core to rate); allowed: engineering")
+    cond = sec["conditions"]
+    path = resolve_path(cond["table"], base, "hx_sizing.conditions.table", where)
+    gas = SIZING_SCHEMA["gas_pressure_Pa"]
+    table = read_conditions(path, points, pressure_range=(gas.lo, gas.hi))
+    fan = np.array(cond["fan_pressure_ratio"])
+    out = dict(points)
+    for hx_id, conds in table.items():
+        raised = tuple(replace(c, P=np.where(np.isnan(c.P_exit), c.P, c.P * fan))
+                       for c in conds)
+        out[hx_id] = replace(points[hx_id], conditions=raised)
+    return out
 
 
 def standard_atmosphere(altitude_m):

@@ -105,6 +105,30 @@ def _table(results, caption):
     return f"<table><caption>{html.escape(caption)}</caption>{head}{''.join(rows)}</table>"
 
 
+def _conditions_table(results):
+    """How each sized core serves its further operating conditions ('' without any)."""
+    rows = []
+    for hx_id, entry in results.items():
+        for m in ("local", "global"):
+            for name, c in entry.get(m, {}).get("conditions", {}).items():
+                rows.append(
+                    f"<tr><td>{hx_id}</td><td>{m}</td><td>{html.escape(name)}</td>"
+                    f"<td>{c['duty_W'] / 1e3:.2f}</td><td>{c['duty_margin']:+.4f}</td>"
+                    + "".join(f"<td>{c[f'P_in_{s}_Pa'] / 1e3:.2f}</td>"
+                              f"<td>{c[f'dP_{s}_Pa'] / 1e3:.2f}</td>"
+                              f"<td>{c[f'mach_out_{s}']:.3f}</td>" for s in ("cold", "hot"))
+                    + "</tr>")
+    if not rows:
+        return ""
+    head = ("<tr><th>HX</th><th>method</th><th>condition</th><th>duty kW</th>"
+            "<th>duty margin ln(UA/UA_req)</th>"
+            + "".join(f"<th>P in {s} kPa</th><th>dP {s} kPa</th><th>Mach out {s}</th>"
+                      for s in ("cold", "hot")) + "</tr>")
+    return ("<table><caption>The sized cores at their further operating conditions "
+            "(a duty margin >= 0 delivers the duty)</caption>" + head + "".join(rows)
+            + "</table>")
+
+
 def write_sizing_report(out_dir):
     """Write ``hx_mass_comparison.png`` and ``report.html`` for the study in ``out_dir``.
 
@@ -121,7 +145,8 @@ def write_sizing_report(out_dir):
     parts = [f"<h1>HX minimum-mass sizing ({html.escape(physics)} physics, "
              f"{html.escape(mode)} fin efficiency)</h1>",
              '<img src="hx_mass_comparison.png" alt="mass comparison">',
-             _table(results, f"Optimum designs, {mode} fin efficiency")]
+             _table(results, f"Optimum designs, {mode} fin efficiency"),
+             _conditions_table(results)]
     files = {m: out_dir / f"hx_sizing_{m}.json" for m in ("fixed", "variable")}
     if all(f.is_file() for f in files.values()):
         fixed, variable = (json.loads(f.read_text()) for f in files.values())

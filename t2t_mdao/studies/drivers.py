@@ -1,8 +1,10 @@
 """Optimizer drivers: pyOptSparse (IPOPT/SNOPT) when it is installed, SciPy SLSQP otherwise
-(optionally backing off from failed model evaluations).
+(optionally backing off from failed model evaluations), and IPOPT without pyOptSparse through
+cyipopt (:class:`~t2t_mdao.studies.ipopt_driver.IpoptDriver`, the ``[ipopt]`` extra).
 
-This module is the one place where the optimization reaches into OpenMDAO internals (pinned
-by ``openmdao<3.46`` in pyproject.toml, and each checked by name in
+This module and :mod:`t2t_mdao.studies.ipopt_driver` (its own list, checked in
+``tests/studies/test_ipopt_driver.py``) are the places where the optimization reaches into
+OpenMDAO internals (pinned by ``openmdao<3.46`` in pyproject.toml, and each checked by name in
 ``tests/studies/test_optimize.py::test_the_openmdao_internals_of_the_drivers_are_there``, which
 fails with the list of what an upgrade removed):
 
@@ -19,6 +21,27 @@ import importlib.util
 import numpy as np
 import openmdao.api as om
 
+from t2t_mdao.errors import UserInputError
+from t2t_mdao.studies.ipopt_driver import IpoptDriver, import_cyipopt
+
+#: The optimizers a driver can be made for (besides ``'auto'``).
+OPTIMIZERS = ("SLSQP", "IPOPT", "SNOPT")
+
+
+def pyoptsparse_has(name):
+    """Whether pyOptSparse is installed with the optimizer ``name`` (``'SNOPT'``, ``'IPOPT'``)."""
+    if importlib.util.find_spec("pyoptsparse") is None:
+        return False
+    try:
+        from pyoptsparse import OPT
+    except Exception:  # a broken pyoptsparse install must not stop the study
+        return False
+    try:
+        OPT(name)
+    except Exception:
+        return False
+    return True
+
 
 def pyoptsparse_optimizer():
     """Name of the best pyOptSparse optimizer that is installed, or None.
@@ -26,19 +49,45 @@ def pyoptsparse_optimizer():
     SNOPT is preferred over IPOPT; pyOptSparse's own SLSQP is not used (SciPy's is the
     fallback either way).
     """
-    if importlib.util.find_spec("pyoptsparse") is None:
-        return None
-    try:
-        from pyoptsparse import OPT
-    except Exception:  # a broken pyoptsparse install must not stop the study
-        return None
-    for name in ("SNOPT", "IPOPT"):
-        try:
-            OPT(name)
-            return name
-        except Exception:
-            continue
-    return None
+    return next((name for name in ("SNOPT", "IPOPT") if pyoptsparse_has(name)), None)
+
+
+def resolve_optimizer(optimizer=None, what=None):
+    """The optimizer a driver is made for, checked to be installed.
+
+    Parameters
+    ----------
+    optimizer : str, optional
+        ``'auto'`` or None (the best pyOptSparse optimizer, else SciPy SLSQP), ``'SLSQP'``,
+        ``'IPOPT'`` (pyOptSparse's, else cyipopt's) or ``'SNOPT'`` (pyOptSparse's), in any
+        case.
+    what : str, optional
+        Where the choice was made, as an error names it (``"optimize.optimizer = 'IPOPT'"``,
+        ``"--optimizer 'ipopt'"``); ``"optimizer '<optimizer>'"`` by default.
+
+    Returns
+    -------
+    str
+        One of :data:`OPTIMIZERS`.
+
+    Raises
+    ------
+    UserInputError
+        One line naming ``what`` and the allowed values: an unknown optimizer, SNOPT without
+        pyOptSparse, IPOPT with neither pyOptSparse's nor cyipopt.
+    """
+    if optimizer is None or str(optimizer).lower() == "auto":
+        return pyoptsparse_optimizer() or "SLSQP"
+    what = what or f"optimizer {optimizer!r}"
+    name = str(optimizer).upper()
+    if name not in OPTIMIZERS:
+        raise UserInputError(f"{what} is not allowed; allowed: auto, SLSQP, IPOPT, SNOPT")
+    if name == "SNOPT" and not pyoptsparse_has("SNOPT"):
+        raise UserInputError(f"{what} needs pyOptSparse with SNOPT, which is not installed; "
+                             f"allowed: auto, SLSQP or IPOPT")
+    if name == "IPOPT" and not pyoptsparse_has("IPOPT"):
+        import_cyipopt(what)
+    return name
 
 
 class BackOffScipyDriver(om.ScipyOptimizeDriver):
@@ -113,8 +162,12 @@ OPENMDAO_INTERNALS = (("ScipyOptimizeDriver", "_objfunc"), ("ScipyOptimizeDriver
 
 
 def scipy_result(driver):
-    """SciPy's ``OptimizeResult`` of a SciPy driver's last run (None for other drivers or before
-    a run)."""
+    """The SciPy ``OptimizeResult`` of a driver's last run: SciPy's own for a SciPy driver,
+    :attr:`IpoptDriver.optimize_result <t2t_mdao.studies.ipopt_driver.IpoptDriver>` for
+    IPOPT through cyipopt (``nit``, ``message``: IPOPT's status text); None for other drivers
+    or before a run."""
+    if isinstance(driver, IpoptDriver):
+        return driver.optimize_result
     return getattr(driver, "_scipy_optimize_result", None)
 
 
@@ -128,20 +181,28 @@ def make_optimizer_driver(maxiter=200, tol=1e-8, optimizer=None, disp=False, bac
     tol : float
         Convergence tolerance (SLSQP ``tol``; IPOPT ``tol``; SNOPT optimality tolerance).
     optimizer : str, optional
-        ``'SLSQP'`` forces SciPy; ``'IPOPT'``/``'SNOPT'`` force pyOptSparse. By default the
-        best installed one is used.
+        ``'SLSQP'`` forces SciPy; ``'IPOPT'`` is pyOptSparse's IPOPT where pyOptSparse has it,
+        else :class:`~t2t_mdao.studies.ipopt_driver.IpoptDriver` (cyipopt); ``'SNOPT'`` needs
+        pyOptSparse. By default (None or ``'auto'``) the best pyOptSparse optimizer, else
+        SciPy SLSQP (:func:`resolve_optimizer`).
     disp : bool
         Let the optimizer print its progress.
     back_off : dict, optional
-        ``max_failures`` and ``penalty`` of a :class:`BackOffScipyDriver` for SciPy SLSQP
-        (pyOptSparse's optimizers back off from failed evaluations themselves).
+        ``max_failures`` and ``penalty`` of a :class:`BackOffScipyDriver` for SciPy SLSQP;
+        an :class:`~t2t_mdao.studies.ipopt_driver.IpoptDriver` takes its ``max_failures``
+        (IPOPT cuts its step back from a failed evaluation itself, as pyOptSparse's
+        optimizers do).
     """
-    name = optimizer or pyoptsparse_optimizer() or "SLSQP"
+    name = resolve_optimizer(optimizer)
     if name == "SLSQP":
         if back_off is not None:
             return BackOffScipyDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=disp,
                                       **back_off)
         return om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=disp)
+    if name == "IPOPT" and not pyoptsparse_has("IPOPT"):
+        failures = {} if back_off is None else {"max_failures": back_off["max_failures"]}
+        return IpoptDriver(maxiter=maxiter, tol=float(tol), print_level=5 if disp else 0,
+                           **failures)
     driver = om.pyOptSparseDriver(optimizer=name, print_results=disp)
     if name == "IPOPT":
         driver.opt_settings.update({"max_iter": maxiter, "tol": tol,

@@ -24,6 +24,7 @@ optimizer iterations under ``start_<k>`` / ``local`` prefixes) readable with
 import contextlib
 import io
 import time
+from dataclasses import replace
 
 import numpy as np
 import openmdao.api as om
@@ -38,7 +39,7 @@ from t2t_mdao.config.sizing_case import SizingSettings, load_sizing_case
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.convergence import max_violation
-from t2t_mdao.studies.drivers import make_optimizer_driver
+from t2t_mdao.studies.drivers import make_optimizer_driver, resolve_optimizer
 
 METHODS = ("local", "global")
 
@@ -50,6 +51,14 @@ def build_hx_sizing_problem(dp, settings=None, bounds=None, name=None):
     and start geometry as input defaults; design variables (the 11 sizing variables, fin
     dimensions in mm and ``L`` in m), the objective (``m_hx``) and the ``dP`` constraints
     are declared, so that users can add any driver and call ``setup``.
+
+    Each further operating condition of the design point (``dp.conditions``,
+    ``[hx_sizing.conditions]``) adds a subsystem ``at_<condition>``: the same fins and
+    length rated (``HXSizing(rating=True)``) on the stack the design point sized (its
+    ``ln_X``), with that condition's inlets, flows, pressures and duty as the inputs
+    ``T_in_<condition>``, ``mdot_<condition>``, ``P_<condition>``, ``Q_<condition>``, and the
+    constraints of :func:`sizing_constraints` on its outputs plus ``duty_margin >= 0`` (the
+    core delivers the condition's duty).
 
     Parameters
     ----------
@@ -76,10 +85,22 @@ def build_hx_sizing_problem(dp, settings=None, bounds=None, name=None):
         shape = () if var == "L" else (2,)
         m.set_input_defaults(var, bounds.start[var] * np.ones(shape), units=units)
         m.add_design_var(var, lower=lo, upper=hi, ref0=lo, ref=hi, units=units)
+    for cond in dp.conditions:
+        tag = cond.condition
+        m.add_subsystem(
+            f"at_{tag}", HXSizing(fluids=cond.fluids, rating=True, **settings.hx_options()),
+            promotes_inputs=list(SIZING_VARIABLES) + ["ln_X"]
+            + [(port, f"{port}_{tag}") for port in CONDITION_PORTS])
+        for port, units in CONDITION_PORTS.items():
+            m.set_input_defaults(f"{port}_{tag}", getattr(cond, port), units=units)
     m.add_objective("m_hx", ref=10.0)
     for out, (lo, hi, units, idx) in sizing_constraints(dp, bounds, settings).items():
         m.add_constraint(out, lower=lo, upper=hi, ref=hi, units=units, indices=idx)
     return prob
+
+
+#: The inputs of a sizing that a further operating condition sets, with their units.
+CONDITION_PORTS = {"T_in": "K", "mdot": "kg/s", "P": "Pa", "Q": "W"}
 
 
 def sizing_constraints(dp, bounds, settings):
@@ -103,6 +124,15 @@ def sizing_constraints(dp, bounds, settings):
     if settings.correlation_range == "constrain":
         for name, (lo, hi) in MB_RANGE.items():
             cons[name] = (lo, hi, None, None)
+    for cond in dp.conditions:
+        # the rated core must deliver the condition's duty; the geometry ratios are the
+        # design point's own (the same fins), so only Re is checked again
+        prefix = f"at_{cond.condition}."
+        cons[prefix + "duty_margin"] = (0.0, None, None, None)
+        for name, limits in sizing_constraints(replace(cond, conditions=()), bounds,
+                                               settings).items():
+            if name in ("dP", "mach_out", "Re"):
+                cons[prefix + name] = limits
     return cons
 
 
@@ -157,8 +187,9 @@ def _evaluate(prob, cons):
     return float(prob.get_val("m_hx", units="kg")[0]), values
 
 
-def _rating(prob, settings):
-    """What a sized design is, beyond its mass: range flags, Mach numbers, loss coefficients."""
+def _rating(prob, settings, conditions=()):
+    """What a sized design is, beyond its mass: range flags, Mach numbers, loss coefficients,
+    and how the core serves each further operating condition (:func:`condition_rating`)."""
     vals = {name: np.array(prob.get_val(name), dtype=float) for name in MB_RANGE}
     flags = correlation_range_flags(vals)
     out = {"physics": settings.physics,
@@ -178,6 +209,25 @@ def _rating(prob, settings):
         P = np.array(prob.get_val("P", units="Pa"), dtype=float)
         for i, side in enumerate(SIDES):
             out[f"P_in_{side}_Pa"] = float(P[i])
+    if conditions:
+        out["conditions"] = {c.condition: condition_rating(prob, c) for c in conditions}
+    return out
+
+
+def condition_rating(prob, cond):
+    """The sized core at one further operating condition: its duty margin (``ln UA /
+    UA_required``, >= 0 where the core delivers the condition's duty), inlet pressures,
+    pressure drops, outlet Mach numbers and Reynolds numbers, by side."""
+    at = f"at_{cond.condition}."
+    out = {"duty_W": float(cond.Q),
+           "duty_margin": float(np.real(prob.get_val(at + "duty_margin")[0]))}
+    values = {"P_in": prob.get_val(at + "P", units="Pa"), "dP": prob.get_val(at + "dP",
+                                                                               units="Pa"),
+              "mach_out": prob.get_val(at + "mach_out"), "Re": prob.get_val(at + "Re")}
+    for name, val in values.items():
+        unit = "_Pa" if name in ("P_in", "dP") else ""
+        for i, side in enumerate(SIDES):
+            out[f"{name}_{side}{unit}"] = float(np.real(val[i]))
     return out
 
 
@@ -239,7 +289,8 @@ def _optimize(prob, counter, prefix, cons):
 
 
 def _setup(prob, settings, recorder_path, n2_path):
-    prob.driver = make_optimizer_driver(maxiter=settings.local_maxiter, tol=settings.local_tol)
+    prob.driver = make_optimizer_driver(maxiter=settings.local_maxiter, tol=settings.local_tol,
+                                        optimizer=settings.optimizer)
     # the N2 is written as HTML beside the recorder; leaving it out of the recorder saves
     # re-recording the model structure at every multistart
     rec = Recorder(str(recorder_path), record_viewer_data=False)
@@ -272,7 +323,7 @@ def _run_local(dp, bounds, settings, recorder_path, n2_path, t0):
         raise om.AnalysisError(f"hx {dp.id}: the local optimization ended in a failed model run")
     mass, values, failed = res
     design = _get_design(prob, bounds)
-    rating = _rating(prob, settings)
+    rating = _rating(prob, settings, dp.conditions)
     prob.record("final")
     prob.cleanup()
     viol = _violation(values, cons)
@@ -344,7 +395,7 @@ def _run_global(dp, bounds, settings, recorder_path, n2_path, seed, t0):
     _set_design(prob, design, bounds)
     _evaluate(prob, cons)
     counter.model += 1
-    rating = _rating(prob, settings)
+    rating = _rating(prob, settings, dp.conditions)
     prob.record("final")
     prob.cleanup()
     return _result(design, mass, values, True, _violation(values, cons), counter, t0, rating,
@@ -383,7 +434,7 @@ def _cluster(minima, rel=1e-3):
 
 
 def size_hx(hx="all", method="both", fin_efficiency=None, case=None, out=None, seed=None,
-            verbose=False):
+            optimizer=None, verbose=False):
     """Per-HX minimum-mass sizing of the design points (the ``t2t size-hx`` command).
 
     Parameters
@@ -401,6 +452,11 @@ def size_hx(hx="all", method="both", fin_efficiency=None, case=None, out=None, s
         Output folder (``reports/hx_<hx>/`` by default).
     seed : int, optional
         DOE seed of the global method (overrides the case file).
+    optimizer : {'slsqp', 'ipopt', 'auto'}, optional
+        Gradient optimizer of the local searches (any letter case): SciPy SLSQP, or IPOPT
+        (pyOptSparse's where pyOptSparse has it, else cyipopt's: ``pip install
+        "t2t-mdao[ipopt]"``). By default pyOptSparse's best optimizer when it is installed,
+        else SLSQP.
     verbose : bool
         Print the result table row by row.
 
@@ -419,6 +475,9 @@ def size_hx(hx="all", method="both", fin_efficiency=None, case=None, out=None, s
         if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**31:
             raise UserInputError(f"--seed {seed!r} is out of range; allowed 0 <= seed < 2**31")
         settings.seed = seed
+    # the local searches' optimizer (checked before anything is written)
+    settings.optimizer = (None if optimizer is None
+                          else resolve_optimizer(optimizer, f"--optimizer {optimizer!r}"))
     if method not in METHODS + ("both",):
         raise UserInputError(f"--method {method!r} is not allowed; allowed: local, global, both")
     methods = METHODS if method == "both" else (method,)

@@ -11,12 +11,15 @@ thermal systems (fuel temperatures, IPP TIT and speed) through their smooth miss
 ~0.3 K / 1 K / 100 rpm). Derivatives are analytic (adjoint) through the whole transient
 mission.
 
-Driver (:mod:`t2t_mdao.studies.drivers`): ``om.pyOptSparseDriver`` with SNOPT or IPOPT when
-pyOptSparse has them (they back off from failed evaluations themselves), otherwise
+Driver (:mod:`t2t_mdao.studies.drivers`, ``optimize.optimizer`` or ``--optimizer``): by
+default ``om.pyOptSparseDriver`` with SNOPT or IPOPT when pyOptSparse has them (they back off
+from failed evaluations themselves), otherwise
 :class:`~t2t_mdao.studies.drivers.BackOffScipyDriver`, OpenMDAO's SLSQP driver taught to back off
 from a failed model evaluation (a phase's Newton solve that does not converge, an exchanger
 that cannot be sized): the model returns to its last converged state and the optimizer sees
-a penalized objective there, so its line search shortens the step.
+a penalized objective there, so its line search shortens the step. ``IPOPT`` without
+pyOptSparse is :class:`~t2t_mdao.studies.ipopt_driver.IpoptDriver` (cyipopt), which returns
+the model to its last converged state and lets IPOPT cut its step back.
 """
 
 import contextlib
@@ -44,7 +47,7 @@ from t2t_mdao.mission.problem import (
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.convergence import max_violation, plot_convergence
-from t2t_mdao.studies.drivers import make_optimizer_driver, pyoptsparse_optimizer, scipy_result
+from t2t_mdao.studies.drivers import make_optimizer_driver, resolve_optimizer, scipy_result
 from t2t_mdao.studies.run import (
     FloatingPointCounter,
     StepTimer,
@@ -91,12 +94,15 @@ def optimize_settings(case, **overrides):
     return opt
 
 
-def make_driver(opt):
-    """The optimization driver of the settings (pyOptSparse or the back-off SciPy SLSQP)."""
-    name = None if opt["optimizer"] == "auto" else opt["optimizer"]
-    if name in ("IPOPT", "SNOPT") and pyoptsparse_optimizer() is None:
-        raise UserInputError(f"optimize.optimizer = {name!r} needs pyOptSparse with {name}, "
-                             f"which is not installed; allowed: 'auto' or 'SLSQP'")
+def make_driver(opt, what=None):
+    """The optimization driver of the settings: pyOptSparse, the back-off SciPy SLSQP or IPOPT
+    through cyipopt (:func:`~t2t_mdao.studies.drivers.make_optimizer_driver`).
+
+    ``what`` names where the optimizer was chosen in the error of one that is not installed
+    (``optimize.optimizer = '<name>'`` by default).
+    """
+    name = opt["optimizer"]
+    name = resolve_optimizer(name, what or f"optimize.optimizer = {name!r}")
     return make_optimizer_driver(maxiter=opt["maxiter"], tol=opt["tol"], optimizer=name,
                                  back_off={"max_failures": opt["max_failures"],
                                            "penalty": opt["penalty"]})
@@ -294,7 +300,8 @@ def _constraint_values(prob, cons):
 
 
 
-def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verbose=False):
+def optimize_case(case, objective=None, out=None, start=None, maxiter=None, optimizer=None,
+                  verbose=False):
     """Mission-integrated optimization of the exchangers of a case (``t2t optimize``).
 
     Parameters
@@ -309,6 +316,10 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
         (:class:`~t2t_mdao.output.RunFolder`).
     start : {'individual', 'center'}, optional
     maxiter : int, optional
+    optimizer : {'auto', 'slsqp', 'ipopt', 'snopt'}, optional
+        Overrides ``optimize.optimizer`` (any letter case): ``ipopt`` is pyOptSparse's IPOPT
+        where pyOptSparse has it, else IPOPT through cyipopt (``pip install
+        "t2t-mdao[ipopt]"``).
     verbose : bool
 
     Returns
@@ -320,10 +331,16 @@ def optimize_case(case, objective=None, out=None, start=None, maxiter=None, verb
     timer = StepTimer()
     if not isinstance(case, MissionCase):
         case = load_mission_case(case)
-    opt = optimize_settings(case, objective=objective, start=start, maxiter=maxiter)
+    what = None
+    if optimizer is not None:  # the case field's spelling: 'auto' or upper case
+        what = f"--optimizer {optimizer!r}"
+        optimizer = "auto" if str(optimizer).lower() == "auto" else str(optimizer).upper()
+    opt = optimize_settings(case, objective=objective, start=start, maxiter=maxiter,
+                            optimizer=optimizer)
+    driver = make_driver(opt, what)  # before anything is built: a missing optimizer is said now
     folder = RunFolder(out, default=f"{case.name}{OPTIMIZED_SUFFIX}", kind="optimize")
     prob = build_optimization_problem(case, opt)
-    prob.driver = make_driver(opt)
+    prob.driver = driver
     obj_name, obj_units, _ = OBJECTIVE_OUTPUTS[opt["objective"]]
     cons = constraint_bounds(prob, opt)
     progress = OptimizationProgress(prob, opt["objective"], cons,

@@ -525,3 +525,34 @@ def test_t2t_run_stops_with_one_line_and_writes_nothing(tmp_path, capsys, text, 
     assert rc == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
     assert err.startswith("t2t run: error: ") and fragment in err, err
     assert not out.exists()
+
+
+CONDITIONS_HEADER = ("condition,id,T_cold_K,mdot_cold_kg_s,P_cold_Pa,P_exit_cold_Pa,T_hot_K,"
+                     "mdot_hot_kg_s,P_hot_Pa,P_exit_hot_Pa,Q_W\n")
+CRUISE_ROW = "cruise,1,250.0,3.0,30000.0,24000.0,330.0,1.8144,300000.0,,100000.0\n"
+
+
+@pytest.mark.parametrize("rows, fragments", [
+    (CRUISE_ROW.replace(",1,", ",9,"), ("condition 'cruise', hx 9", "allowed ids")),
+    (CRUISE_ROW + CRUISE_ROW, ("appears twice",)),
+    (CRUISE_ROW.replace("cruise", "design"), ("reserved name 'design'",)),
+    (CRUISE_ROW.replace("cruise", "2nd"), ("condition '2nd'", "not a name")),
+    (CRUISE_ROW.replace("30000.0,24000.0", "30000.0,31000.0"),
+     ("P_exit_cold_Pa", "allowed 0 < P_exit_cold_Pa <= 30000")),
+    (CRUISE_ROW.replace("30000.0,24000.0", "50.0,24000.0"), ("P_cold_Pa", "allowed")),
+    (CRUISE_ROW.replace("100000.0", "9.0e6"), ("Q_W", "impossible duty")),
+    (CRUISE_ROW.replace("250.0", "340.0"), ("T_hot_K", "must exceed")),
+])
+def test_a_bad_conditions_table_is_one_line_naming_file_condition_and_column(tmp_path, rows,
+                                                                            fragments):
+    table = tmp_path / "conditions.csv"
+    table.write_text(CONDITIONS_HEADER + rows)
+    case = {"hx_sizing": {"physics": "engineering", "design_points": str(data_path(
+        "hx_design_points.csv")), "bounds": str(data_path("hx_bounds.csv")),
+        "conditions": {"table": str(table)}}}
+    with pytest.raises(UserInputError) as info:
+        load_sizing_case(case)
+    message = str(info.value)
+    assert "\n" not in message and "conditions.csv" in message
+    for fragment in fragments:
+        assert fragment in message

@@ -155,12 +155,13 @@ def test_settings_defaults_and_validation():
                           ({"optimizer": "COBYLA"}, "optimize.optimizer")):
         with pytest.raises(UserInputError, match=fragment):
             optimize_settings(load_mission_case(_short(**bad)))
-    # SciPy SLSQP with back-off unless pyOptSparse is there; IPOPT needs pyOptSparse
+    # SciPy SLSQP with back-off unless pyOptSparse is there; SNOPT needs pyOptSparse (IPOPT
+    # without it is cyipopt's: tests/studies/test_ipopt_driver.py)
     driver = make_driver(optimize_settings(case))
     if pyoptsparse_optimizer() is None:
         assert isinstance(driver, BackOffScipyDriver)
-        with pytest.raises(UserInputError, match="optimize.optimizer = 'IPOPT'"):
-            make_driver(optimize_settings(case, optimizer="IPOPT"))
+        with pytest.raises(UserInputError, match="optimize.optimizer = 'SNOPT'"):
+            make_driver(optimize_settings(case, optimizer="SNOPT"))
     mission_only = load_mission_case(cases_dir() / "mission.toml")
     with pytest.raises(UserInputError, match="thermal.enabled"):
         optimize_settings(mission_only)

@@ -316,3 +316,77 @@ def test_cooling_air_sized_at_its_flight_condition():
         assert_near_equal(upper, [min(30.0e3, dp.P[0] - dp.P_exit[0]), 30.0e3], 1e-12)
     for hx_id in ("4", "6"):
         assert np.all(np.isnan(points[hx_id].P_exit)) and np.all(points[hx_id].P == P_STD)
+
+
+def _flight_optimum(prob, hx_id, bounds):
+    """Set the shipped flight-condition optimum of ``hx_id`` on a sizing problem."""
+    design = json.loads((cases_dir() / "data" / "hx_sizes_global_flight.json").read_text())
+    record = design[hx_id]["global"]["design"]
+    for name, val in _design_from_record(record, bounds).items():
+        prob.set_val(name, val, units=bounds.units[name])
+
+
+def test_duty_margin_partials():
+    from t2t_mdao.components.hx.stack import DutyMargin
+
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("margin", DutyMargin(), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("UA", 812.0)
+    prob.set_val("UA_required", 640.0)
+    prob.run_model()
+    assert_near_equal(prob.get_val("duty_margin"), np.log(812.0 / 640.0), 1e-14)
+    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-12,
+                          rtol=1e-12)
+
+
+def test_a_further_condition_is_rated_on_the_core_the_design_point_sized():
+    # the design point itself as a further condition: the rated core is the sized one, so
+    # its duty margin is zero and every output equals the sizing's (round-off: the rating
+    # runs the same components on the same inputs); a condition at half the pressures and
+    # 80 % of the duty with colder air has a positive margin and a larger drop (the same
+    # mass flow at half the density); totals against central differences (1e-5: the
+    # central-difference truncation at step 1e-6 of these smooth functions)
+    points, bounds, settings = load_sizing_case(cases_dir() / "hx_sizing_flight.toml")
+    dp = points["1"]
+    half = replace(dp, condition="half", P=dp.P * 0.5, P_exit=dp.P_exit * 0.5, Q=0.8 * dp.Q,
+                   T_in=dp.T_in - np.array([30.0, 0.0]))
+    prob = build_hx_sizing_problem(replace(dp, conditions=(replace(dp, condition="same"),
+                                                             half)), settings, bounds)
+    prob.setup()
+    _flight_optimum(prob, "1", bounds)
+    prob.run_model()
+    assert_near_equal(prob.get_val("at_same.duty_margin"), 0.0, 1e-12)
+    for name in ("dP", "mach_out", "m_hx", "Re", "T_out"):
+        assert_near_equal(prob.get_val(f"at_same.{name}"), prob.get_val(name), 1e-12)
+    assert prob.get_val("at_half.duty_margin")[0] > 0.0
+    assert prob.get_val("at_half.dP")[0] > prob.get_val("dP")[0]
+    totals = prob.check_totals(of=["m_hx", "at_half.dP", "at_half.duty_margin",
+                                   "at_half.mach_out"],
+                               wrt=list(SIZING_VARIABLES), method="fd", form="central",
+                               step=1e-6, step_calc="rel_avg", out_stream=None)
+    assert_check_totals(totals, atol=1e-6, rtol=1e-5)
+
+
+def test_the_conditions_of_a_sizing_case_are_its_constraints(tmp_path):
+    # a case with a conditions table: every condition's duty margin, drop (up to its exit
+    # pressure after the fan) and outlet Mach number are constraints of the sizing
+    table = tmp_path / "conditions.csv"
+    table.write_text(
+        "condition,id,T_cold_K,mdot_cold_kg_s,P_cold_Pa,P_exit_cold_Pa,T_hot_K,"
+        "mdot_hot_kg_s,P_hot_Pa,P_exit_hot_Pa,Q_W\n"
+        "cruise,1,250.0,3.0,30000.0,24000.0,330.0,1.8144,300000.0,,100000.0\n")
+    case = {"hx_sizing": {"physics": "engineering",
+                          "design_points": str(cases_dir() / "data" / "hx_design_points.csv"),
+                          "bounds": str(cases_dir() / "data" / "hx_bounds.csv"),
+                          "conditions": {"table": str(table), "fan_pressure_ratio": 1.3}}}
+    points, bounds, settings = load_sizing_case(case)
+    (cruise,) = points["1"].conditions
+    assert cruise.condition == "cruise" and cruise.fluids == points["1"].fluids
+    assert_near_equal(cruise.P, [1.3 * 30000.0, 300000.0], 1e-15)  # the fan on the cold side
+    assert_near_equal(cruise.P_exit[0], 24000.0, 1e-15)
+    assert all(not points[i].conditions for i in ("2", "3", "4", "5", "6"))
+    cons = sizing_constraints(points["1"], bounds, settings)
+    assert cons["at_cruise.duty_margin"][:2] == (0.0, None)
+    assert_near_equal(cons["at_cruise.dP"][1], [1.3 * 30000.0 - 24000.0, 30.0e3], 1e-12)
+    assert cons["at_cruise.mach_out"][1] == settings.mach_max
