@@ -15,6 +15,7 @@ import json
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
+from typing import Optional
 
 import numpy as np
 
@@ -122,6 +123,10 @@ DESIGN_POINT_COLUMNS = ("id", "cold_fluid", "T_cold_K", "mdot_cold_kg_s", "hot_f
 #: each fluid's property range.)
 MDOT_MAX = 1.0e3
 Q_MAX = 1.0e8
+#: Range of a design flight condition: altitude (ft) and Mach number
+#: (``[hx_sizing.flight_condition]`` and the design-point table's optional columns).
+FLIGHT_ALTITUDE_FT = (0.0, 60000.0)
+FLIGHT_MACH = (0.0, 2.0)
 #: Largest pressure drop of a stream, Pa (10 bar): above the design pressure of every stream
 #: of the exchangers (1-4 bar); the upper end of every pressure-drop bound.
 DP_MAX_PA = 1.0e6
@@ -145,6 +150,9 @@ class DesignPoint:
     #: which operating condition of the exchanger this is: ``"design"`` (the design-point
     #: table) or the name of a further condition (``[hx_sizing.conditions]``)
     condition: str = "design"
+    #: ``(altitude_ft, mach)`` of the design point's own flight condition (the table's
+    #: optional columns), or None for the case's ``[hx_sizing.flight_condition]``
+    flight: Optional[tuple] = None
     #: further operating conditions the core this point sizes must also serve (rated on
     #: that core: ``[hx_sizing.conditions]``), each a DesignPoint of its own
     conditions: tuple = ()
@@ -176,6 +184,20 @@ def _operating_point(row, fluids, where, duty):
                              f"(effectiveness {Q / q_max:.4g}); allowed 0 < {duty} < "
                              f"{q_max:.6g} for these inlet temperatures and flows")
     return T_in, mdot, Q
+
+
+def _flight_columns(row, where):
+    """``(altitude_ft, mach)`` of a design-point row's optional columns, None when both are
+    blank or absent."""
+    cells = [row.get("altitude_ft", ""), row.get("mach", "")]
+    if not any(cells):
+        return None
+    if not all(cells):
+        missing = ("altitude_ft", "mach")[cells.index("")]
+        raise UserInputError(f"{where}{missing} is empty; allowed: altitude_ft and mach both "
+                             f"given (the design point's flight condition) or both blank")
+    return (check_number(cells[0], "altitude_ft", where, *FLIGHT_ALTITUDE_FT),
+            check_number(cells[1], "mach", where, *FLIGHT_MACH))
 
 
 def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressures=None):
@@ -218,7 +240,8 @@ def read_design_points(path=None, gas_pressure=DEFAULT_DESIGN_PRESSURE, pressure
             P = np.asarray(pressures[hx_id], dtype=float)
         points[hx_id] = DesignPoint(id=hx_id, name=row.get("name") or f"HX {hx_id}",
                                     subsystem=row.get("subsystem", ""),
-                                    fluids=tuple(fluids), T_in=T_in, mdot=mdot, Q=Q, P=P)
+                                    fluids=tuple(fluids), T_in=T_in, mdot=mdot, Q=Q, P=P,
+                                    flight=_flight_columns(row, where))
     return points
 
 

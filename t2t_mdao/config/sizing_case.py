@@ -34,7 +34,14 @@ from t2t_mdao.config.casefile import (
     resolve_path,
     validate,
 )
-from t2t_mdao.config.data import cases_dir, read_bounds, read_conditions, read_design_points
+from t2t_mdao.config.data import (
+    FLIGHT_ALTITUDE_FT,
+    FLIGHT_MACH,
+    cases_dir,
+    read_bounds,
+    read_conditions,
+    read_design_points,
+)
 from t2t_mdao.errors import UserInputError
 
 #: Case-file schema of the ``[hx_sizing]`` section (all optional).
@@ -77,10 +84,12 @@ SIZING_SCHEMA = {
                                     "it enters at the ram pressure times the fan's pressure "
                                     "ratio and must leave at ambient pressure; [] (default): "
                                     "every gas at gas_pressure_Pa"),
-        "altitude_ft": Field(float, 20000.0, lo=0.0, hi=60000.0,
+        "altitude_ft": Field(float, 20000.0, lo=FLIGHT_ALTITUDE_FT[0], hi=FLIGHT_ALTITUDE_FT[1],
                              doc="altitude of the design flight condition, ft (1976 standard "
-                                 "atmosphere)"),
-        "mach": Field(float, 0.75, lo=0.0, hi=2.0, doc="Mach number of the design condition"),
+                                 "atmosphere); a design point's own altitude_ft and mach "
+                                 "columns take precedence"),
+        "mach": Field(float, 0.75, lo=FLIGHT_MACH[0], hi=FLIGHT_MACH[1],
+                      doc="Mach number of the design condition"),
         "ram_recovery": Field(float, DEFAULT_RAM_RECOVERY, lo=0.0, hi=1.0,
                               doc="share of the isentropic dynamic-pressure rise the cooling-air "
                                   "inlet recovers"),
@@ -265,11 +274,12 @@ def standard_atmosphere(altitude_m):
 
 
 def at_flight_condition(points, sec, where=""):
-    """The design points with each cooling-air side of ``sec["cooling_air_hx"]`` at the
-    flight condition of ``[hx_sizing.flight_condition]`` (docs/model.md §7.11): its inlet at
-    the recovered ram pressure times the fan's pressure ratio, its exit at the ambient
-    pressure (``DesignPoint.P_exit``, a limit of its pressure drop). The design-point
-    temperatures stay the table's."""
+    """The design points with each cooling-air side of ``sec["cooling_air_hx"]`` at its
+    flight condition (docs/model.md §7.11): the design point's own (``DesignPoint.flight``,
+    the table's ``altitude_ft`` and ``mach`` columns) or else that of
+    ``[hx_sizing.flight_condition]``; its inlet at the recovered ram pressure times the fan's
+    pressure ratio, its exit at the ambient pressure (``DesignPoint.P_exit``, a limit of its
+    pressure drop). The design-point temperatures stay the table's."""
     ids = [str(i) for i in sec["cooling_air_hx"]]
     if not ids:
         return points
@@ -281,10 +291,11 @@ def at_flight_condition(points, sec, where=""):
             raise UserInputError(f"{where}hx_sizing.flight_condition.cooling_air_hx: the cold "
                                  f"side of HX {hx_id} is {points[hx_id].fluids[0]}, not a gas; "
                                  f"allowed: exchangers with a gas cold side")
-    _, P_amb = standard_atmosphere(sec["altitude_ft"] * FT)
-    P_in = ram_total_pressure(P_amb, sec["mach"], sec["ram_recovery"]) * sec["fan_pressure_ratio"]
     out = dict(points)
     for hx_id in ids:
         dp = points[hx_id]
+        altitude_ft, mach = dp.flight or (sec["altitude_ft"], sec["mach"])
+        _, P_amb = standard_atmosphere(altitude_ft * FT)
+        P_in = ram_total_pressure(P_amb, mach, sec["ram_recovery"]) * sec["fan_pressure_ratio"]
         out[hx_id] = replace(dp, P=np.array([P_in, dp.P[1]]), P_exit=np.array([P_amb, np.nan]))
     return out

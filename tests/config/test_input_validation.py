@@ -556,3 +556,24 @@ def test_a_bad_conditions_table_is_one_line_naming_file_condition_and_column(tmp
     assert "\n" not in message and "conditions.csv" in message
     for fragment in fragments:
         assert fragment in message
+
+
+@pytest.mark.parametrize("cells, fragments", [
+    ("35000,", ("mach is empty", "both blank")),
+    (",0.8", ("altitude_ft is empty",)),
+    ("90000,0.8", ("altitude_ft = 90000", "allowed 0 <= altitude_ft <= 60000")),
+    ("35000,2.5", ("mach = 2.5", "allowed 0 <= mach <= 2")),
+])
+def test_a_bad_design_point_flight_condition_is_one_line(tmp_path, cells, fragments):
+    lines = data_path("hx_design_points.csv").read_text().splitlines()
+    rows = [lines[0] + ",altitude_ft,mach"] + [
+        line + ("," + cells if line.startswith("5,") else ",,") for line in lines[1:]]
+    table = tmp_path / "points.csv"
+    table.write_text("\n".join(rows) + "\n")
+    with pytest.raises(UserInputError) as info:
+        load_sizing_case({"hx_sizing": {"design_points": str(table),
+                                        "bounds": str(data_path("hx_bounds.csv"))}})
+    message = str(info.value)
+    assert "\n" not in message and "points.csv: hx 5" in message
+    for fragment in fragments:
+        assert fragment in message

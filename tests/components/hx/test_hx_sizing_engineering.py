@@ -390,3 +390,33 @@ def test_the_conditions_of_a_sizing_case_are_its_constraints(tmp_path):
     assert cons["at_cruise.duty_margin"][:2] == (0.0, None)
     assert_near_equal(cons["at_cruise.dP"][1], [1.3 * 30000.0 - 24000.0, 30.0e3], 1e-12)
     assert cons["at_cruise.mach_out"][1] == settings.mach_max
+
+
+def test_a_design_point_names_its_own_flight_condition(tmp_path):
+    # the design-point table's optional altitude_ft and mach columns: HX 5's cooling air at
+    # 35,000 ft and Mach 0.8, the other exchangers at the case's 20,000 ft and Mach 0.75;
+    # the ram pressure against the 1976 atmosphere's closed form above the tropopause
+    # (isothermal layer): 5e-4 (dymos' tables interpolate; 2.9e-4 off at 35,000 ft)
+    from t2t_mdao.components.constants import FT
+
+    lines = (cases_dir() / "data" / "hx_design_points.csv").read_text().splitlines()
+    rows = [lines[0] + ",altitude_ft,mach"] + [
+        line + (",35000,0.8" if line.startswith("5,") else ",,") for line in lines[1:]]
+    table = tmp_path / "points.csv"
+    table.write_text("\n".join(rows) + "\n")
+    case = {"hx_sizing": {"physics": "engineering", "design_points": str(table),
+                          "bounds": str(cases_dir() / "data" / "hx_bounds.csv"),
+                          "flight_condition": {"cooling_air_hx": ["1", "5"],
+                                               "fan_pressure_ratio": 1.2}}}
+    points, _, _ = load_sizing_case(case)
+    shipped, _, _ = load_sizing_case(cases_dir() / "hx_sizing_flight.toml")
+    assert points["5"].flight == (35000.0, 0.8) and points["1"].flight is None
+    h = 35000.0 * FT
+    H = 6356766.0 * h / (6356766.0 + h)
+    P_amb = 22632.06 * np.exp(-9.80665 * (H - 11000.0) / (287.053 * 216.65))
+    P_ram = P_amb * (1.0 + 0.9 * ((1.0 + 0.2 * 0.8**2) ** 3.5 - 1.0))
+    assert_near_equal(points["5"].P[0], 1.2 * P_ram, 5e-4)
+    assert_near_equal(points["5"].P_exit[0], P_amb, 5e-4)
+    # HX 1 at the section's condition: the shipped flight case's pressures with fan 1.2
+    assert_near_equal(points["1"].P[0], shipped["1"].P[0] * 1.2 / 1.15, 1e-12)
+    assert_near_equal(points["1"].P_exit[0], shipped["1"].P_exit[0], 1e-12)
