@@ -19,6 +19,10 @@ build_optimization_problem(case)
     driver, for your own driver.
 compare_runs(dirs, out=...)
     Side-by-side tables of run folders (``t2t compare``).
+load_run(dir)
+    The results of a run folder as data (:class:`~t2t_mdao.post.results.RunResults`):
+    ``.summary``, ``.optimization``, ``.phases``, ``.timeseries(name, units=None)``,
+    ``.names()``, ``.to_dataframe()``.
 
 Packages
 --------
@@ -26,7 +30,8 @@ Packages
 ``mission``  the mission in dymos: ODE and trajectory, thermal assembly, pre-mission sizing,
              phase solvers, initial states, problem builders
 ``studies``  per-HX sizing, the single-HX transient study, ``t2t run``, ``t2t optimize``
-``post``     plots, reports, an optimization's convergence, ``t2t compare``
+``post``     plots, reports, an optimization's convergence, ``t2t compare``, run folders
+             as data
 ``components`` (installed from the repository's ``components/``): every subsystem's
              OpenMDAO components
 
@@ -60,10 +65,11 @@ from t2t_mdao.mission.problem import (  # noqa: E402,F401
     initialize_mission,
 )
 from t2t_mdao.post.compare import compare_runs  # noqa: E402,F401
+from t2t_mdao.post.results import load_run  # noqa: E402,F401
 from t2t_mdao.studies.hx_sizing import build_hx_sizing_problem, size_hx  # noqa: E402,F401
 from t2t_mdao.studies.optimize import build_optimization_problem, optimize_case  # noqa: E402,F401
 from t2t_mdao.studies.run import run_case  # noqa: E402,F401
 
 __all__ = ["size_hx", "build_hx_sizing_problem", "load_sizing_case", "run_case",
            "MissionProblem", "build_mission_problem", "initialize_mission", "optimize_case",
-           "build_optimization_problem", "compare_runs"]
+           "build_optimization_problem", "compare_runs", "load_run"]

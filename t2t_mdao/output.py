@@ -249,6 +249,8 @@ def _jsonable(obj):
         return _jsonable(obj.tolist())
     if isinstance(obj, (np.floating, np.integer, np.bool_)):
         return obj.item()
+    if isinstance(obj, Path):
+        return str(obj)
     return obj
 
 

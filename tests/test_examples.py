@@ -134,6 +134,22 @@ def test_compare_runs(mission_run, tmp_path):
     assert (out / "comparison.html").is_file()
 
 
+
+def test_load_run(mission_run, tmp_path):
+    run_dir, _ = mission_run
+    out = tmp_path / "out"
+    stdout = run_example("load_run", run_dir, "--out", out, cwd=tmp_path / "cwd")
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert printed(stdout, "fuel_total_kg") == pytest.approx(summary["fuel_total_kg"])
+    assert printed(stdout, "phases") == 12
+    assert printed(stdout, "mission_end_s") == summary["mission_duration_s"]
+    assert printed(stdout, "max_altitude_ft") == pytest.approx(35000.0, rel=1e-6)
+    assert "close matches: T_amb" in stdout
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    assert rows[0].startswith("time_s,phase,h_m,mach,T_amb_K")
+    assert len(rows) == summary["nodes"] + 1
+    assert (out / "altitude.png").stat().st_size > 1000
+
 def test_mission_problem(mission_run, tmp_path):
     out = tmp_path / "out"
     stdout = run_example("mission_problem", "--out", out, cwd=tmp_path / "cwd")

@@ -9,8 +9,9 @@ import html
 from pathlib import Path
 
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.output import RunFolder, atomic_write_json, read_json_object
-from t2t_mdao.post.reports import OPTIMIZATION_WHAT, load_summary
+from t2t_mdao.output import RunFolder, atomic_write_json
+from t2t_mdao.post.reports import REPORT_CSS
+from t2t_mdao.post.results import load_run
 
 #: Mission rows of the comparison: (label, summary key path, format).
 MISSION_ROWS = (
@@ -25,7 +26,10 @@ MISSION_ROWS = (
       for k in ("total", "PS", "AVS", "APTMS", "FTMS", "wake_unmodelled")),
     ("max fuel tank, K", ("max_K", "fuel_tank"), "{:.1f}"),
     ("max LCA, K", ("max_K", "LCA"), "{:.1f}"),
+    ("max fuel feed, K", ("max_K", "fuel_feed"), "{:.1f}"),
     ("max IPP TIT, K", ("max_K", "IPP_TIT"), "{:.1f}"),
+    ("max IPP speed, rpm", ("ipp_max_speed_rpm",), "{:.0f}"),
+    ("fuel remaining, kg", ("fuel_remaining_kg",), "{:.1f}"),
 )
 #: Per-HX rows: (label, key of summary["hx"][id], format).
 HX_ROWS = (("s_cold, mm", "s_cold_mm", "{:.3f}"), ("s_hot, mm", "s_hot_mm", "{:.3f}"),
@@ -44,16 +48,17 @@ def _get(d, path):
     return d
 
 
-def load_run(run_dir):
-    """A run folder's summary (with its ``optimization`` block when it has one)."""
+def _run_summary(run_dir):
+    """A run folder's summary with its ``optimization`` block when it has one
+    (:func:`~t2t_mdao.post.results.load_run`: the recorder is not read)."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise UserInputError(f"compare: '{run_dir}' is not a folder; allowed: folders written "
                              f"by `t2t run` or `t2t optimize`")
-    summary = load_summary(run_dir)
-    opt = run_dir / "optimization.json"
-    if opt.is_file():
-        summary["optimization"] = read_json_object(opt, OPTIMIZATION_WHAT)
+    run = load_run(run_dir)
+    summary = dict(run.summary)
+    if run.optimization is not None:
+        summary["optimization"] = run.optimization
     return summary
 
 
@@ -69,7 +74,7 @@ def compare_runs(run_dirs, out=None):
     if len(run_dirs) < 1:
         raise UserInputError("compare: give at least one run folder")
     folder = RunFolder(out, default="comparison", kind="compare") if out is not None else None
-    runs = [load_run(d) for d in run_dirs]
+    runs = [_run_summary(d) for d in run_dirs]
     labels = [Path(d).resolve().name for d in run_dirs]
     table = {"runs": labels, "mission": {}, "hx": {}}
     for label, path, _ in MISSION_ROWS:
@@ -132,18 +137,66 @@ def format_comparison(table):
     return "\n".join(lines)
 
 
+def _split_units(label):
+    """``("fuel total", "kg")`` of the row label ``"fuel total, kg"`` (units ``""`` if none)."""
+    name, sep, units = label.rpartition(", ")
+    return (name, units) if sep else (label, "")
+
+
+def _number(val):
+    return isinstance(val, (int, float)) and not isinstance(val, bool)
+
+
+def _cells(raw, fmt):
+    """The cells of one row: the first run's value, then each other run's with its
+    difference from the first (class ``diff`` where the shown values differ)."""
+    ref = raw[0]
+    shown = [_fmt(v, fmt) for v in raw]
+    cells = [f"<td>{html.escape(shown[0])}</td>"]
+    for v, text in zip(raw[1:], shown[1:]):
+        if text == shown[0]:
+            cells.append(f"<td>{html.escape(text)}</td>")
+            continue
+        delta = ""
+        if _number(v) and _number(ref):
+            d = _fmt(v - ref, fmt.replace("{:", "{:+", 1))
+            pct = f", {100.0 * (v - ref) / abs(ref):+.2f} %" if ref else ""
+            delta = f"<span class='delta'>Δ {html.escape(d)}{pct}</span>"
+        cells.append(f"<td class='diff'>{html.escape(text)}{delta}</td>")
+    return "".join(cells)
+
+
 def comparison_html(table):
-    """``comparison.html``: one table per section."""
-    head = "<tr><th></th>" + "".join(f"<th>{html.escape(r)}</th>" for r in table["runs"]) + "</tr>"
+    """``comparison.html``: the runs side by side, one table per section (the mission, each
+    exchanger) with a units column; a value that differs from the first run's is
+    highlighted with its difference (absolute and in percent of the first run's)."""
+    fmts = {label: fmt for label, _, fmt in MISSION_ROWS}
+    fmts.update({label: fmt for label, _, fmt in HX_ROWS})
+    sections = [("Mission", table["mission"])] + [(f"HX {i}", rows)
+                                                  for i, rows in table["hx"].items()]
+    runs = table["runs"]
+    head = ("<tr><th class='t'>quantity</th><th class='t'>units</th>"
+            + "".join(f"<th>{html.escape(r)}{' (reference)' if k == 0 else ''}</th>"
+                      for k, r in enumerate(runs)) + "</tr>")
     parts = []
-    for title, rows in _rows(table):
-        body = "".join("<tr><th>" + html.escape(label) + "</th>"
-                       + "".join(f"<td>{html.escape(v)}</td>" for v in vals) + "</tr>"
-                       for label, vals in rows)
-        parts.append(f"<table><caption>{html.escape(title)}</caption>{head}{body}</table>")
-    style = ("<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;"
-             "margin:1em 0;font-size:12px}td,th{border:1px solid #999;padding:3px 6px;"
-             "text-align:right}caption{font-weight:bold;text-align:left}</style>")
-    return (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>t2t-mdao comparison"
-            f"</title>{style}</head><body><h1>t2t-mdao comparison</h1>{''.join(parts)}"
-            f"</body></html>\n")
+    for title, rows in sections:
+        body = []
+        for label, vals in rows.items():
+            if all(v is None for v in vals):
+                continue
+            name, units = _split_units(label)
+            body.append(f"<tr><td class='t'>{html.escape(name)}</td>"
+                        f"<td class='t'>{html.escape(units)}</td>"
+                        f"{_cells(vals, fmts.get(label, '{}'))}</tr>")
+        if body:
+            parts.append(f"<div class='scroll'><table><caption>{html.escape(title)}</caption>"
+                         f"{head}{''.join(body)}</table></div>")
+    note = ("<p class='note'>Differences against the first run (the reference) are highlighted, "
+            "with the difference (run - reference) in the units of the row and in percent of "
+            "the reference. dP: design-point pressure drops; s: fin spacing; L: core "
+            "length.</p>")
+    return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+            f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
+            f"<title>t2t-mdao comparison</title><style>{REPORT_CSS}</style></head><body>"
+            f"<h1>t2t-mdao comparison</h1><p class='sub'>{html.escape(', '.join(runs))}</p>"
+            f"{note}<div class='flow'>{''.join(parts)}</div></body></html>\n")

@@ -13,6 +13,7 @@ from t2t_mdao.mission.problem import build_mission_problem, initialize_mission
 from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.reports import load_final_case, plot_mission, write_report_html
+from t2t_mdao.post.results import CASE_FILE
 
 
 def _phase_values(prob, case, name, units=None):
@@ -271,8 +272,11 @@ def add_problem_recorder(prob, path):
 
 
 def finish_run(prob, case, out_dir, wall):
-    """Record the ``final`` case, write the N2 and return the summary (recorder still open)."""
+    """Record the ``final`` case, write the N2 and the case as run (``case.json``: its
+    validated sections, for :func:`~t2t_mdao.post.results.load_run`) and return the
+    summary (recorder still open)."""
     prob.record("final")
+    atomic_write_json(Path(out_dir) / CASE_FILE, case.data)
     om.n2(prob, outfile=str(Path(out_dir) / "n2.html"), show_browser=False,
           title=f"t2t-mdao: {case.name}")
     summary = mission_summary(prob, case, wall)
