@@ -10,7 +10,7 @@ from pathlib import Path
 
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.output import RunFolder, atomic_write_json
-from t2t_mdao.post.reports import REPORT_CSS
+from t2t_mdao.post.reports import REPORT_CSS, nested_get
 from t2t_mdao.post.results import load_run
 
 #: Mission rows of the comparison: (label, summary key path, format).
@@ -38,14 +38,6 @@ HX_ROWS = (("s_cold, mm", "s_cold_mm", "{:.3f}"), ("s_hot, mm", "s_hot_mm", "{:.
            ("max outlet Mach cold", "mach_out_max_cold", "{:.3f}"),
            ("max outlet Mach hot", "mach_out_max_hot", "{:.3f}"),
            ("max fan pressure ratio", "fan_pressure_ratio_max", "{:.3f}"))
-
-
-def _get(d, path):
-    for key in path:
-        if not isinstance(d, dict) or key not in d:
-            return None
-        d = d[key]
-    return d
 
 
 def _run_summary(run_dir):
@@ -78,12 +70,12 @@ def compare_runs(run_dirs, out=None):
     labels = [Path(d).resolve().name for d in run_dirs]
     table = {"runs": labels, "mission": {}, "hx": {}}
     for label, path, _ in MISSION_ROWS:
-        table["mission"][label] = [_get(r, path) for r in runs]
+        table["mission"][label] = [nested_get(r, path) for r in runs]
     ids = sorted({i for r in runs for i in r.get("hx", {})})
     for i in ids:
         table["hx"][i] = {}
         for label, key, _ in HX_ROWS:
-            vals = [_get(r, ("hx", i, key)) for r in runs]
+            vals = [nested_get(r, ("hx", i, key)) for r in runs]
             if all(v is None for v in vals):
                 continue  # a quantity no run has for this exchanger (a liquid's fan)
             if key.startswith("dP"):

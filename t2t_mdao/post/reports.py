@@ -401,7 +401,8 @@ def _e(text):
     return html.escape(str(text))
 
 
-def _get(d, path):
+def nested_get(d, path):
+    """``d[path[0]][path[1]]...``, or None where a key is missing or a level is no dict."""
     for key in path:
         if not isinstance(d, dict) or key not in d:
             return None
@@ -537,10 +538,10 @@ def limit_rows(summary, run=None):
     """
     rows = []
     for label, path, lim_path, units, series in LIMITS:
-        value = _get(summary, path)
+        value = nested_get(summary, path)
         if value is None:
             continue
-        limit = _get(summary, lim_path) if lim_path else None
+        limit = nested_get(summary, lim_path) if lim_path else None
         rows.append(_limit_row(label, value, limit, units, _where(run, series, units)))
     fan_limit, mach_limit = summary.get("fan_pressure_ratio_limit"), summary.get("mach_out_limit")
     for i, hx in summary.get("hx", {}).items():
@@ -626,7 +627,7 @@ def _exergy_html(summary, plots):
     if "total" in x:
         body.append(([("<b>total</b>", "t"), (f"<b>{x['total']:.2f}</b>", None), ("100", None)],
                      None))
-    fuel_in = _get(summary, ("exergy_GJ", "fuel_in"))
+    fuel_in = nested_get(summary, ("exergy_GJ", "fuel_in"))
     if fuel_in is not None:
         body.append(([(_e("fuel exergy in"), "t"), (_e(_fmt(fuel_in, "{:.2f}")), None),
                       ("", None)], None))
@@ -653,7 +654,7 @@ def _cards(summary):
              ("fuel, IPP", summary.get("fuel_ipp_kg"), "kg"),
              ("fuel remaining", summary.get("fuel_remaining_kg"), "kg"),
              ("HX mass", summary.get("hx_mass_total_kg"), "kg"),
-             ("exergy destroyed", _get(summary, ("exergy_destroyed_GJ", "total")), "GJ")]
+             ("exergy destroyed", nested_get(summary, ("exergy_destroyed_GJ", "total")), "GJ")]
     return "<div class='cards'>" + "".join(
         f"<div class='card'><div class='v'>{_e(_fmt(v, '{:,.1f}'))} {_e(u)}</div>"
         f"<div class='l'>{_e(label)}</div></div>" for label, v, u in cards if v is not None
@@ -768,7 +769,7 @@ def optimization_section(optimization, start_design=None, convergence_png="conve
     for i in sorted(set(start) | set(design)):
         cells = [(_e(i), "t")]
         for _, _, key, fmt in variables:
-            a, b = _get(start, (i, key)), _get(design, (i, key))
+            a, b = nested_get(start, (i, key)), nested_get(design, (i, key))
             lim = var_bounds[key]
             at = (lim is not None and b is not None and
                   min(abs(b - lim[0]), abs(b - lim[1])) <= AT_BOUND * (lim[1] - lim[0]))
