@@ -41,7 +41,18 @@ module imports only from its own layer or those below it.
 
 __version__ = "0.1.0"
 
+import os
 import warnings
+
+#: Environment variables by which MPI launchers (Open MPI, MPICH/Hydra, MVAPICH) give the
+#: number of ranks.
+MPI_SIZE_VARIABLES = ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MV2_COMM_WORLD_SIZE")
+# Under `mpiexec -n N` (`t2t doe`, docs/doe.md) every rank flies whole missions as serial
+# OpenMDAO problems; OpenMDAO's own MPI mode (it needs petsc4py, which the registry lacks)
+# must stay off, and it is decided when openmdao is first imported: so here, unless the user
+# set it.
+if any(int(os.environ.get(name, "1") or "1") > 1 for name in MPI_SIZE_VARIABLES):
+    os.environ.setdefault("OPENMDAO_USE_MPI", "0")
 
 import openmdao.api  # noqa: E402,F401  (sets OpenMDAO's own warning filters first)
 

@@ -75,6 +75,17 @@ def _cmd_compare(args):
     print(format_comparison(compare_runs(args.dirs, out=args.out)), flush=True)
 
 
+def _cmd_doe(args):
+    from t2t_mdao.studies.doe import run_doe, world_rank
+
+    try:
+        run_doe(args.case, out=args.out, verbose=True)
+    except UserInputError:
+        if world_rank() > 0:  # under MPI rank 0 says it: one line, not one per rank
+            raise SystemExit(2) from None
+        raise
+
+
 def format_summary(summary):
     """A few lines of a mission summary for the terminal."""
     lines = [
@@ -155,6 +166,18 @@ def build_parser():
     p.add_argument("--out", default=None,
                    help="also write comparison.json and comparison.html to this folder")
     p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("doe", help="design of experiments over a case's parameters",
+                       description="Fly the points of the [doe] section of a mission case (full "
+                                   "factorial, Latin hypercube or a CSV of points), each a "
+                                   "whole mission, and write doe.csv, doe.sql, doe.json, plots, "
+                                   "a surrogate's hold-out check and report.html (docs/doe.md). "
+                                   "Under `OPENMDAO_USE_MPI=0 mpiexec -n N` the points are "
+                                   "shared by the N ranks.")
+    p.add_argument("case", help="mission case file with a [doe] section, e.g. "
+                                "cases/doe_mission.toml")
+    p.add_argument("--out", default=None, help="output folder (default reports/<case name>_doe/)")
+    p.set_defaults(func=_cmd_doe)
     return parser
 
 

@@ -28,10 +28,11 @@ REPORTS_DIR = Path("reports")
 #: in the order they are looked for (an optimization's folder also holds a summary.json).
 FOLDER_KINDS = {"optimize": "optimization.json", "run": "summary.json",
                 "size-hx": "hx_sizing.json", "hx-transient": "hx_transient_study.json",
-                "compare": "comparison.json"}
+                "compare": "comparison.json", "doe": "doe.json"}
 #: What writes each kind of folder, for messages.
 _WRITERS = {"optimize": "`t2t optimize`", "run": "`t2t run`", "size-hx": "`t2t size-hx`",
-            "hx-transient": "the transient HX study", "compare": "`t2t compare`"}
+            "hx-transient": "the transient HX study", "compare": "`t2t compare`",
+            "doe": "`t2t doe`"}
 #: The longest name of one folder or file, bytes (POSIX NAME_MAX of the usual file systems).
 NAME_MAX = 255
 #: The signals a run stops on cleanly (:func:`stop_on_signals`).

@@ -26,7 +26,7 @@ HEAVY_FILES = ("test_thermal_mission.py", "test_hx_sizing_study.py", "test_optim
                "test_mission.py", "test_faults.py", "test_examples.py", "test_hx_transient.py",
                "test_hx_transient_study.py", "test_run_thermal.py",
                "test_hx_sizing_engineering.py", "test_report_browser.py",
-               "test_mission_conditions.py", "test_load_run.py")
+               "test_mission_conditions.py", "test_doe.py", "test_load_run.py")
 
 
 def pytest_collection_modifyitems(items):

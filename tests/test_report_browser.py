@@ -27,6 +27,7 @@ from t2t_mdao.post.reports import (
     key_units,
     limit_rows,
     optimization_section,
+    shown_units,
     write_report_html,
 )
 from t2t_mdao.post.results import load_run
@@ -244,9 +245,11 @@ def test_report_is_headline_plots_details(thermal_run):
     ("min_entropy_generation_W_per_K", "W/K"), ("exergy_destroyed_GJ", "GJ"),
     ("dP_cold_Pa", "Pa"), ("ipp_max_speed_rpm", "rpm"), ("thrust_shortfall_max_N", "N"),
     ("s_cold_mm", "mm"), ("L_m", "m"), ("H_star_over_LHV_min", ""), ("nodes", ""),
-    ("improvement_percent", "%")])
+    ("improvement_percent", "percent"), ("A_c_m2", "m**2")])
 def test_units_from_key_suffixes(key, units):
+    # OpenMDAO's unit strings, which a page writes as text
     assert key_units(key) == units
+    assert shown_units(key) == {"percent": "%", "m**2": "m²"}.get(units, units)
 
 
 def test_optimization_section_tabulates_the_design_changes():

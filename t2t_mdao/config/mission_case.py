@@ -21,6 +21,7 @@ from t2t_mdao.config.casefile import (
     validate,
 )
 from t2t_mdao.config.data import cases_dir, read_csv, read_hx_sizes, read_jp8_surrogate
+from t2t_mdao.config.doe_case import DOE_SCHEMA
 from t2t_mdao.config.drag_polar import check_polar_covers, read_polar_csv
 from t2t_mdao.config.optimize_case import OPTIMIZE_SCHEMA
 from t2t_mdao.config.sizing_case import load_sizing_case
@@ -429,4 +430,4 @@ def load_mission_case(case):
 
 #: Sections a mission case may hold that the study reading them validates (with its
 #: command-line overrides): name -> schema.
-EXTRA_SECTIONS = {"optimize": OPTIMIZE_SCHEMA}
+EXTRA_SECTIONS = {"optimize": OPTIMIZE_SCHEMA, "doe": DOE_SCHEMA}

@@ -319,12 +319,15 @@ PLOT_GROUPS = (
     )),
 )
 
-#: Units of a summary key from its suffix (longest first); ``_max``/``_min`` are dropped
-#: before the look-up (``ipp_max_speed_rpm``, ``H_star_over_LHV_min``).
-KEY_UNITS = (("_W_per_K", "W/K"), ("_percent", "%"), ("_GJ", "GJ"), ("_MJ", "MJ"),
+#: Units of a summary or case-file key from its suffix (longest first), as OpenMDAO's unit
+#: strings (the DOE declares its responses with them); ``_max``/``_min`` are dropped before
+#: the look-up (``ipp_max_speed_rpm``, ``H_star_over_LHV_min``).
+KEY_UNITS = (("_W_per_K", "W/K"), ("_percent", "percent"), ("_GJ", "GJ"), ("_MJ", "MJ"),
              ("_kPa", "kPa"), ("_Pa", "Pa"), ("_rpm", "rpm"), ("_kg", "kg"), ("_kW", "kW"),
-             ("_MW", "MW"), ("_mm", "mm"), ("_m2", "m²"), ("_kN", "kN"), ("_K", "K"),
+             ("_MW", "MW"), ("_mm", "mm"), ("_m2", "m**2"), ("_kN", "kN"), ("_K", "K"),
              ("_s", "s"), ("_N", "N"), ("_W", "W"), ("_m", "m"))
+#: How a page writes the units of :data:`KEY_UNITS` that are not plain text.
+SHOWN_UNITS = {"percent": "%", "m**2": "m²"}
 #: Keys without a unit suffix whose values are fractions.
 FRACTION_KEYS = ("exergy_share_of_total",)
 
@@ -423,8 +426,16 @@ def _fmt(val, fmt="{:.6g}"):
         return str(val)
 
 
+def shown_units(key):
+    """The units of a summary key as a page writes them (:func:`key_units`,
+    :data:`SHOWN_UNITS`)."""
+    units = key_units(key)
+    return SHOWN_UNITS.get(units, units)
+
+
 def key_units(key):
-    """Units of a summary key from its suffix (:data:`KEY_UNITS`); ``""`` when it has none."""
+    """OpenMDAO units of a summary key from its suffix (:data:`KEY_UNITS`); ``""`` when it
+    has none."""
     base = key
     for tail in ("_max", "_min"):
         if base.endswith(tail):
@@ -686,14 +697,14 @@ def _details_html(summary):
 
     def rows(items, table_units=""):
         return [([(_e(k), "t"), (_e(_fmt(v)), None),
-                  (_e(key_units(k) or table_units), "t")], None) for k, v in items]
+                  (_e(shown_units(k) or table_units), "t")], None) for k, v in items]
 
     if scalars:
         out.append(_table(rows(scalars), head, caption="Run"))
     for key, val in rest.items():
         if not isinstance(val, dict):
             continue
-        units = "fraction" if key in FRACTION_KEYS else key_units(key)
+        units = "fraction" if key in FRACTION_KEYS else shown_units(key)
         items = [(k, v) for k, v in val.items() if not isinstance(v, (dict, list))
                  or (isinstance(v, list) and not any(isinstance(e, dict) for e in v))]
         if items:
@@ -704,7 +715,7 @@ def _details_html(summary):
                 body = [([(_e(_fmt(e.get(c))), "t" if c == cols[0] else None) for c in cols],
                          None) for e in v]
                 sub = _table(body, [[(c, None, 1) for c in cols],
-                                    [(key_units(c), None, 1) for c in cols]])
+                                    [(shown_units(c), None, 1) for c in cols]])
                 out.append(f"<details><summary>{_e(key)}: {_e(k)} ({len(v)})</summary>"
                            f"{sub}</details>")
     return f"<div class='flow'>{''.join(out)}</div>"
