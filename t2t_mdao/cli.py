@@ -25,13 +25,29 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def _on_rank_0(study):
+    """Run ``study()``; under MPI only rank 0 reports a user error (one line, not one per
+    rank): the other ranks exit with its status silently."""
+    from t2t_mdao.studies.parallel import world_rank
+
+    try:
+        return study()
+    except UserInputError:
+        if world_rank() > 0:
+            raise SystemExit(2) from None
+        raise
+
+
 def _cmd_size_hx(args):
     from t2t_mdao.studies.hx_sizing import size_hx
+    from t2t_mdao.studies.parallel import world_rank
 
     t0 = time.perf_counter()
-    size_hx(hx=args.hx, method=args.method, fin_efficiency=args.fin_efficiency, case=args.case,
-            out=args.out, seed=args.seed, optimizer=args.optimizer, verbose=True)
-    print(f"done in {time.perf_counter() - t0:.1f} s", flush=True)
+    _on_rank_0(lambda: size_hx(hx=args.hx, method=args.method,
+                               fin_efficiency=args.fin_efficiency, case=args.case, out=args.out,
+                               seed=args.seed, optimizer=args.optimizer, verbose=True))
+    if world_rank() == 0:
+        print(f"done in {time.perf_counter() - t0:.1f} s", flush=True)
 
 
 def _cmd_run(args):
@@ -76,14 +92,9 @@ def _cmd_compare(args):
 
 
 def _cmd_doe(args):
-    from t2t_mdao.studies.doe import run_doe, world_rank
+    from t2t_mdao.studies.doe import run_doe
 
-    try:
-        run_doe(args.case, out=args.out, verbose=True)
-    except UserInputError:
-        if world_rank() > 0:  # under MPI rank 0 says it: one line, not one per rank
-            raise SystemExit(2) from None
-        raise
+    _on_rank_0(lambda: run_doe(args.case, out=args.out, verbose=True))
 
 
 def format_summary(summary):

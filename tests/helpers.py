@@ -2,9 +2,12 @@
 
 import hashlib
 import json
+import shutil
+import sys
 from pathlib import Path
 
 import openmdao.api as om
+import pytest
 
 from t2t_mdao.config.data import cases_dir, read_design_points
 from t2t_mdao.config.mission_case import load_mission_case, read_case_file
@@ -75,3 +78,19 @@ def folder_snapshot(root):
         rel = str(path.relative_to(root))
         out[rel] = "<dir>" if path.is_dir() else hashlib.sha256(path.read_bytes()).hexdigest()
     return out
+
+
+def mpi_launcher():
+    """``(mpiexec, t2t)``: the MPI launcher of mpi4py's MPI and the console script beside this
+    Python (where the wheels of the ``[mpi]`` extra put them); skips the test without them."""
+    try:
+        import mpi4py  # noqa: F401
+    except ImportError:
+        pytest.skip('needs mpi4py and mpiexec: pip install "t2t-mdao[mpi]"')
+    found = []
+    for name in ("mpiexec", "t2t"):
+        beside = Path(sys.executable).parent / name
+        found.append(str(beside) if beside.is_file() else shutil.which(name))
+    if None in found:
+        pytest.skip('needs mpiexec and the t2t console script: pip install -e ".[mpi]"')
+    return tuple(found)

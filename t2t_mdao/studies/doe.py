@@ -26,17 +26,13 @@ import difflib
 import io
 import json
 import math
-import os
-import sys
 import time
 import warnings
-from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
 
-from t2t_mdao import MPI_SIZE_VARIABLES
 from t2t_mdao import output as _output
 from t2t_mdao.components.hx.geometry import DESIGN_RANGES, FIN_DIMENSIONS
 from t2t_mdao.components.parameters import number_text
@@ -53,6 +49,7 @@ from t2t_mdao.mission.thermal import HX_IDS, ThermalSystem
 from t2t_mdao.output import RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.doe_report import write_doe_report
 from t2t_mdao.post.reports import key_units
+from t2t_mdao.studies.parallel import gather, mpi_world, staging
 from t2t_mdao.studies.run import (
     FloatingPointCounter,
     StepTimer,
@@ -788,114 +785,6 @@ def progress_line(result, n, factors, rank=None):
 
 
 # ------------------------------------------------------------------------------------------
-# MPI
-# ------------------------------------------------------------------------------------------
-_WORLD = []  # the MPI communicator of a parallel DOE, once found (an empty list: serial)
-
-
-def mpi_world():
-    """``MPI.COMM_WORLD`` when this process is one of several MPI ranks, else None.
-
-    The launchers' environment (:data:`MPI_SIZE_VARIABLES`) says so without importing
-    mpi4py, so a serial DOE needs no MPI. Under MPI, OpenMDAO's own MPI must be off
-    (``OPENMDAO_USE_MPI=0``, which importing :mod:`t2t_mdao` sets under a launcher): every
-    rank flies whole missions as serial problems, and an OpenMDAO problem made under MPI
-    would span all ranks.
-
-    Raises
-    ------
-    UserInputError
-        Launched on several ranks without mpi4py, by the mpiexec of another MPI than
-        mpi4py's (each process would see a world of one), or with OpenMDAO's MPI on.
-    """
-    if not _WORLD:
-        sizes = {v: os.environ[v] for v in MPI_SIZE_VARIABLES
-                 if os.environ.get(v, "").isdigit()}
-        if not sizes or max(int(n) for n in sizes.values()) <= 1:
-            return None
-        var, n = next(iter(sizes.items()))
-        try:
-            from mpi4py import MPI
-        except ImportError:
-            raise UserInputError(f"t2t doe runs on {n} MPI ranks ({var} = {n}) but mpi4py is "
-                                 f"not installed; allowed: pip install \"t2t-mdao[mpi]\", or one "
-                                 f"process (no mpiexec)") from None
-        comm = MPI.COMM_WORLD
-        if comm.size != int(n):  # every rank would fly every point into the same folder
-            library = MPI.Get_library_version().splitlines()[0].strip()
-            raise UserInputError(f"the launcher started {n} ranks ({var} = {n}) but mpi4py's "
-                                 f"MPI ({library}) sees {comm.size}: that mpiexec is not its "
-                                 f"MPI's; allowed: the mpiexec of mpi4py's MPI, e.g. "
-                                 f"{Path(sys.executable).parent / 'mpiexec'}")
-        _WORLD.append(comm)  # known from here: only rank 0 says what follows (world_rank)
-    comm = _WORLD[0]
-    from openmdao.utils.mpi import MPI as openmdao_mpi
-
-    if openmdao_mpi is not None:
-        raise UserInputError("t2t doe under MPI flies one whole mission per rank, which needs "
-                             "OpenMDAO's own MPI off; allowed: OPENMDAO_USE_MPI=0 mpiexec -n "
-                             f"{comm.size} t2t doe ... (docs/doe.md)")
-    return comm
-
-
-def world_rank():
-    """This process's MPI rank in a parallel DOE (0 when serial)."""
-    return _WORLD[0].rank if _WORLD else 0
-
-
-@contextmanager
-def _staging(folder, comm):
-    """The DOE's staging folder on every rank: rank 0 enters the
-    :class:`~t2t_mdao.output.RunFolder` (committed when the block ends well, kept as
-    ``<out>.failed/`` otherwise) and tells the others its path."""
-    if comm is not None and comm.rank != 0:
-        kind, value = comm.bcast(None, root=0)
-        if kind == "error":
-            raise UserInputError(value)
-        yield Path(value)
-        return
-    with ExitStack() as stack:
-        try:
-            stack.enter_context(folder)
-        except BaseException as exc:
-            if comm is not None:
-                comm.bcast(("error", one_line(exc)), root=0)
-            raise
-        if comm is not None:
-            comm.bcast(("ok", str(folder.path)), root=0)
-        yield folder.path
-
-
-#: MPI tag of the points' results sent to rank 0.
-RESULTS_TAG = 18
-#: Seconds between two looks for a message (a waiting rank sleeps instead of spinning).
-POLL_S = 0.05
-
-
-def _gather(comm, mine):
-    """Every rank's results on rank 0 (a list by rank; None on the others).
-
-    Sent and received without blocking, the waiting ranks polling every :data:`POLL_S`: a
-    rank that has flown its points does not hold a core spinning in ``MPI_Gather`` while
-    the others still fly theirs.
-    """
-    if comm.rank != 0:
-        req = comm.isend(mine, dest=0, tag=RESULTS_TAG)
-        while not req.Test():
-            time.sleep(POLL_S)
-        return None
-    parts, pending = {0: mine}, set(range(1, comm.size))
-    while pending:
-        for source in sorted(pending):
-            if comm.iprobe(source=source, tag=RESULTS_TAG):
-                parts[source] = comm.recv(source=source, tag=RESULTS_TAG)
-                pending.discard(source)
-        if pending:
-            time.sleep(POLL_S)
-    return [parts[r] for r in sorted(parts)]
-
-
-# ------------------------------------------------------------------------------------------
 # surrogate
 # ------------------------------------------------------------------------------------------
 def holdout_split(n_ok, holdout, seed):
@@ -1188,20 +1077,20 @@ def run_doe(case, out=None, verbose=False):
         ranks = f" on {size} MPI ranks" if size > 1 else ""
         print(f"doe {study.case.name}: {n} points ({study.settings['generator']}, "
               f"{len(study.factors)} factors){ranks}", flush=True)
-    with _staging(folder, comm) as staging:
+    with staging(folder, comm) as staged:
         mine = []
         for index in range(rank + 1, n + 1, size):
-            result = fly_point(study, index, staging)
+            result = fly_point(study, index, staged)
             result["rank"] = rank
             mine.append(result)
             if verbose:
                 print(progress_line(result, n, study.factors, rank if size > 1 else None),
                       flush=True)
-        gathered = _gather(comm, mine) if comm is not None else [mine]
+        gathered = gather(comm, mine) if comm is not None else [mine]
         if rank != 0:
             return None
         results = sorted((r for part in gathered for r in part), key=lambda r: r["point"])
-        record = write_outputs(staging, study, results, time.perf_counter() - t0, size)
+        record = write_outputs(staged, study, results, time.perf_counter() - t0, size)
     if verbose:
         print(format_doe(record, folder.final), flush=True)
     return record

@@ -40,6 +40,7 @@ from t2t_mdao.errors import UserInputError
 from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.convergence import max_violation
 from t2t_mdao.studies.drivers import make_optimizer_driver, resolve_optimizer
+from t2t_mdao.studies.parallel import deal, gather, mpi_world, staging, world_rank
 
 METHODS = ("local", "global")
 
@@ -483,28 +484,38 @@ def size_hx(hx="all", method="both", fin_efficiency=None, case=None, out=None, s
     methods = METHODS if method == "both" else (method,)
     ids = _select(points, hx)  # (the loader checked that every duty can be transferred)
     folder = RunFolder(out, default=f"hx_{hx}", kind="size-hx")
-    with folder:
-        out_dir = folder.path
-        run_modes = FIN_EFFICIENCY_MODES if fin_efficiency == "both" else (fin_efficiency,)
-        if verbose:
+    run_modes = FIN_EFFICIENCY_MODES if fin_efficiency == "both" else (fin_efficiency,)
+    # every (fin efficiency, exchanger, method) sizing is independent: under MPI
+    # (`mpiexec -n N t2t size-hx`) the ranks share them round-robin
+    jobs = [(mode, hx_id, m) for mode in run_modes for hx_id in ids for m in methods]
+    comm = mpi_world()
+    with staging(folder, comm) as out_dir:
+        if verbose and world_rank() == 0:
             print(TABLE_HEADER, flush=True)
+        mine = {}
+        for mode, hx_id, m in deal(jobs, comm):
+            tag = f"_{mode}" if len(run_modes) > 1 else ""
+            runner = run_local if m == "local" else run_global
+            mine[mode, hx_id, m] = result = runner(
+                points[hx_id], bounds, replace(settings, fin_efficiency=mode),
+                out_dir / f"hx_{hx_id}_{m}{tag}.sql", out_dir / f"n2_hx_{hx_id}_{m}{tag}.html")
+            if verbose:
+                rank = f"  [rank {comm.rank}]" if comm is not None else ""
+                print(format_row(hx_id, m, result) + (f"  ({mode})" if tag else "") + rank,
+                      flush=True)
+        if comm is not None:
+            gathered = gather(comm, mine)
+            if comm.rank != 0:
+                return None
+            mine = {key: r for part in gathered for key, r in part.items()}
         primary = None
         for mode in run_modes:
-            settings.fin_efficiency = mode
-            tag = f"_{mode}" if len(run_modes) > 1 else ""
             results = {}
             for hx_id in ids:
                 dp = points[hx_id]
-                entry = {"name": dp.name, "subsystem": dp.subsystem, "fluids": list(dp.fluids),
-                         "fin_efficiency": mode}
-                for m in methods:
-                    runner = run_local if m == "local" else run_global
-                    entry[m] = runner(dp, bounds, settings, out_dir / f"hx_{hx_id}_{m}{tag}.sql",
-                                      out_dir / f"n2_hx_{hx_id}_{m}{tag}.html")
-                    if verbose:
-                        print(format_row(hx_id, m, entry[m]) + (f"  ({mode})" if tag else ""),
-                              flush=True)
-                results[hx_id] = entry
+                results[hx_id] = {"name": dp.name, "subsystem": dp.subsystem,
+                                  "fluids": list(dp.fluids), "fin_efficiency": mode,
+                                  **{m: mine[mode, hx_id, m] for m in methods}}
             atomic_write_json(out_dir / f"hx_sizing_{mode}.json", results)
             if primary is None:
                 primary = results

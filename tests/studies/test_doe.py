@@ -12,10 +12,7 @@ import csv
 import json
 import math
 import os
-import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
@@ -28,12 +25,14 @@ from t2t_mdao.studies.doe import (
     fit_surrogates,
     holdout_split,
     load_doe,
-    mpi_world,
     response_catalogue,
     scaled_inputs,
     summary_value,
 )
+from t2t_mdao.studies.parallel import mpi_world
 from t2t_mdao.studies.run import run_case
+
+from helpers import mpi_launcher
 
 CASE = cases_dir() / "doe_mission.toml"
 FACTORS = ("vehicle.m_empty_payload_kg", "engine.parameters.T4_max")
@@ -355,21 +354,8 @@ def test_failed_point_is_recorded_not_fatal(tmp_path, capsys):
 # ------------------------------------------------------------------------------------------
 # parallel
 # ------------------------------------------------------------------------------------------
-def _mpiexec():
-    try:
-        import mpi4py  # noqa: F401
-    except ImportError:
-        return None
-    beside = Path(sys.executable).parent / "mpiexec"  # where mpich's wheel puts it
-    return str(beside) if beside.is_file() else shutil.which("mpiexec")
-
-
 def test_parallel_doe_equals_serial(serial, tmp_path):
-    mpiexec = _mpiexec()
-    if mpiexec is None:
-        pytest.skip("needs mpi4py and mpiexec: pip install \"t2t-mdao[mpi]\"")
-    beside = Path(sys.executable).parent / "t2t"
-    t2t = str(beside) if beside.is_file() else shutil.which("t2t")
+    mpiexec, t2t = mpi_launcher()
     out = tmp_path / "parallel"
     # plain `mpiexec -n 2 t2t doe`: t2t_mdao keeps OpenMDAO's own MPI off under a launcher
     env = {k: v for k, v in os.environ.items() if k != "OPENMDAO_USE_MPI"}

@@ -139,3 +139,29 @@ def test_size_hx_api_writes_contract_files(tmp_path):
         assert (out / f"n2_hx_2_{method}.html").stat().st_size > 10000
     assert (out / "hx_mass_comparison.png").is_file() and (out / "report.html").is_file()
     assert res == data
+
+
+def test_parallel_sizing_equals_serial(tmp_path):
+    # `mpiexec -n 2 t2t size-hx`: the ranks share the (exchanger, method) sizings
+    # round-robin and rank 0 writes the results; every sizing is the same computation on
+    # whichever rank, so the results equal the serial run's to round-off (1e-12 relative)
+    import subprocess
+
+    from helpers import mpi_launcher
+
+    mpiexec, t2t = mpi_launcher()
+    serial = size_hx(hx="all", method="local", out=tmp_path / "serial")
+    proc = subprocess.run([mpiexec, "-n", "2", t2t, "size-hx", "--method", "local", "--out",
+                           str(tmp_path / "parallel")], capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "[rank 0]" in proc.stdout and "[rank 1]" in proc.stdout
+    assert proc.stdout.count("done in") == 1  # rank 0's line only
+    parallel = json.loads((tmp_path / "parallel" / "hx_sizing.json").read_text())
+    assert list(parallel) == list(serial)
+    for hx_id, entry in serial.items():
+        got = parallel[hx_id]["local"]
+        assert got["mass_kg"] == pytest.approx(entry["local"]["mass_kg"], rel=1e-12)
+        assert got["design"] == pytest.approx(entry["local"]["design"], rel=1e-12)
+        assert (tmp_path / "parallel" / f"hx_{hx_id}_local.sql").is_file()
+    assert (tmp_path / "parallel" / "report.html").is_file()
