@@ -58,10 +58,17 @@ def _cmd_run(args):
 
 
 def _cmd_optimize(args):
-    from t2t_mdao.studies.optimize import optimize_case
+    from t2t_mdao.studies.optimize import optimize_case, optimize_multistart
 
-    res = optimize_case(args.case, objective=args.objective, out=args.out, start=args.start,
-                        maxiter=args.maxiter, optimizer=args.optimizer, verbose=True)
+    kwargs = dict(objective=args.objective, out=args.out, maxiter=args.maxiter,
+                  optimizer=args.optimizer, verbose=True)
+    if args.start is not None and "," in args.start:  # a multistart, on MPI ranks if launched so
+        res = _on_rank_0(lambda: optimize_multistart(
+            args.case, starts=[s.strip() for s in args.start.split(",")], **kwargs))
+        if res is None:  # another rank than 0: rank 0 reports
+            return
+    else:
+        res = optimize_case(args.case, start=args.start, **kwargs)
     print(format_optimization(res), flush=True)
 
 
@@ -155,8 +162,11 @@ def build_parser():
     p.add_argument("case", help="thermal mission case file, e.g. cases/optimize_fuel.toml")
     p.add_argument("--objective", default=None, choices=("fuel", "exergy"),
                    help="what to minimize (default: the case's optimize.objective)")
-    p.add_argument("--start", default=None, choices=("individual", "center"),
-                   help="start point (default: the case's optimize.start)")
+    p.add_argument("--start", default=None,
+                   help="start point: individual or center (default: the case's "
+                        "optimize.start), or several separated by commas, e.g. "
+                        "individual,center: a multistart, the best kept (on MPI ranks under "
+                        "mpiexec)")
     p.add_argument("--maxiter", type=int, default=None, help="optimizer iterations")
     p.add_argument("--optimizer", default=None, choices=("slsqp", "ipopt"),
                    help="SciPy SLSQP with back-off or IPOPT (pyOptSparse's, else cyipopt's: "

@@ -48,6 +48,7 @@ from t2t_mdao.mission.thermal import HX_IDS
 from t2t_mdao.output import Recorder, RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.convergence import max_violation, plot_convergence
 from t2t_mdao.studies.drivers import make_optimizer_driver, resolve_optimizer, scipy_result
+from t2t_mdao.studies.parallel import deal, gather, mpi_world, staging
 from t2t_mdao.studies.run import (
     FloatingPointCounter,
     StepTimer,
@@ -518,3 +519,89 @@ class OptimizationProgress:
 def load_optimization(run_dir):
     """The ``optimization.json`` of a ``t2t optimize`` folder."""
     return json.loads((Path(run_dir) / "optimization.json").read_text())
+
+
+#: The start points of an optimization (``[optimize] start``, ``t2t optimize --start``).
+STARTS = OPTIMIZE_SCHEMA["start"].choices
+#: Largest constraint violation of a start's optimum that counts as feasible.
+FEASIBLE_VIOLATION = 1e-6
+
+
+def best_start(results):
+    """The name of the best of several optimizations of the same problem: the lowest final
+    objective among the feasible ones (violation at most :data:`FEASIBLE_VIOLATION`), else
+    the least infeasible.
+
+    Parameters
+    ----------
+    results : dict
+        ``{start: optimization.json content}``.
+    """
+    feasible = {k: r for k, r in results.items()
+                if r["max_constraint_violation"] <= FEASIBLE_VIOLATION}
+    if feasible:
+        return min(feasible, key=lambda k: feasible[k]["final"])
+    return min(results, key=lambda k: results[k]["max_constraint_violation"])
+
+
+def optimize_multistart(case, starts=STARTS, objective=None, out=None, maxiter=None,
+                        optimizer=None, verbose=False):
+    """The optimization from several start points (``t2t optimize --start individual,center``).
+
+    Each start's optimization is a whole :func:`optimize_case` written to
+    ``<out>/starts/<start>/``; the best (:func:`best_start`) is copied to ``<out>`` itself
+    (its ``optimization.json``, summary, recorders, plots and report), whose
+    ``optimization.json`` adds ``multistart``: every start's final objective, violation,
+    success, wall time and rank, and the ``best``. Under MPI (``mpiexec -n N t2t optimize``,
+    the ``[mpi]`` extra) the starts are shared among the ranks round-robin
+    (:mod:`t2t_mdao.studies.parallel`, as ``t2t doe``); rank 0 writes the result.
+
+    Returns
+    -------
+    dict or None
+        The best start's ``optimization.json`` with ``multistart`` (None on the ranks
+        other than 0).
+    """
+    import shutil
+
+    starts = list(dict.fromkeys(starts))
+    unknown = [s for s in starts if s not in STARTS]
+    if unknown or not starts:
+        raise UserInputError(f"--start {','.join(starts)!r} is not allowed; allowed: one or "
+                             f"more of {', '.join(STARTS)}, separated by commas")
+    if not isinstance(case, MissionCase):
+        case = load_mission_case(case)
+    comm = mpi_world()
+    folder = RunFolder(out, default=f"{case.name}{OPTIMIZED_SUFFIX}", kind="optimize")
+    with staging(folder, comm) as root:
+        mine = {}
+        for start in deal(starts, comm):
+            t0 = time.perf_counter()
+            res = optimize_case(case, objective=objective, out=root / "starts" / start,
+                                start=start, maxiter=maxiter, optimizer=optimizer,
+                                verbose=verbose)
+            mine[start] = {**res, "rank": comm.rank if comm is not None else 0,
+                           "multistart_wall_s": time.perf_counter() - t0}
+        if comm is not None:
+            gathered = gather(comm, mine)
+            if comm.rank != 0:
+                return None
+            mine = {k: r for part in gathered for k, r in part.items()}
+        results = {s: mine[s] for s in starts}
+        best = best_start(results)
+        shutil.copytree(root / "starts" / best, root, dirs_exist_ok=True)
+        optimization = dict(results[best])
+        for key in ("rank", "multistart_wall_s"):
+            optimization.pop(key)
+        optimization["multistart"] = {
+            "best": best,
+            "starts": {s: {"initial": r["initial"], "final": r["final"], "success": r["success"],
+                           "max_constraint_violation": r["max_constraint_violation"],
+                           "iterations": r["iterations"], "wall_s": r["multistart_wall_s"],
+                           "rank": r["rank"]} for s, r in results.items()}}
+        atomic_write_json(root / "optimization.json", optimization)
+    if verbose:
+        lines = [f"  start {s}: {r['final']:.6g} {r['objective_units']}, violation "
+                 f"{r['max_constraint_violation']:.2e}" for s, r in results.items()]
+        print("\n".join([f"multistart: best start {best}"] + lines), flush=True)
+    return optimization

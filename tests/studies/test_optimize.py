@@ -27,9 +27,11 @@ from t2t_mdao.studies.drivers import (
 )
 from t2t_mdao.studies.optimize import (
     DEFAULT_BOUNDS,
+    best_start,
     build_optimization_problem,
     make_driver,
     optimize_case,
+    optimize_multistart,
     optimize_settings,
     solve_final_design,
 )
@@ -328,3 +330,55 @@ def test_the_correlation_range_can_constrain_the_mission_optimization():
     plain = load_mission_case(_short())
     assert not any(k.endswith(".alpha") for k in
                    constraint_bounds(build_optimization_problem(plain), optimize_settings(plain)))
+
+
+def test_the_best_start_is_the_lowest_feasible_optimum():
+    # feasible (violation <= 1e-6) before infeasible, then the lowest final objective; with
+    # none feasible, the least infeasible
+    res = {"individual": {"final": 10.0, "max_constraint_violation": 0.0},
+           "center": {"final": 9.0, "max_constraint_violation": 1e-3},
+           "other": {"final": 9.5, "max_constraint_violation": 1e-7}}
+    assert best_start(res) == "other"
+    res["other"]["max_constraint_violation"] = 2e-3
+    assert best_start({k: res[k] for k in ("center", "other")}) == "center"
+
+
+def test_a_bad_multistart_is_one_line_and_writes_nothing(tmp_path, capsys):
+    from t2t_mdao.cli import main
+
+    out = tmp_path / "opt"
+    assert main(["optimize", str(cases_dir() / "optimize_fuel.toml"), "--start",
+                 "individual,middle", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "--start" in err and "individual, center" in err
+    assert not out.exists()
+
+
+@pytest.mark.slow
+def test_a_multistart_on_two_ranks_equals_the_serial_one(tmp_path):
+    # `mpiexec -n 2 t2t optimize CASE --start individual,center`: one start per rank, rank 0
+    # keeps the best; each start is the same computation on whichever rank (1e-10)
+    import subprocess
+
+    from helpers import mpi_launcher
+
+    mpiexec, t2t = mpi_launcher()
+    case = tmp_path / "short.toml"
+    case.write_text(f'include = "{cases_dir() / "optimize_fuel.toml"}"\n[case]\nname = "short"\n'
+                    "[mission]\nsegments = 1\nsegment_length_s = 100.0\n[optimize]\nmaxiter = 1\n")
+    serial = optimize_multistart(case, starts=("individual", "center"), out=tmp_path / "serial")
+    proc = subprocess.run([mpiexec, "-n", "2", t2t, "optimize", str(case), "--start",
+                           "individual,center", "--out", str(tmp_path / "parallel")],
+                          capture_output=True, text=True, timeout=1800)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    parallel = json.loads((tmp_path / "parallel" / "optimization.json").read_text())
+    ms = parallel["multistart"]
+    assert ms["best"] == serial["multistart"]["best"] == best_start(
+        {s: json.loads((tmp_path / "parallel" / "starts" / s / "optimization.json").read_text())
+         for s in ("individual", "center")})
+    assert {s["rank"] for s in ms["starts"].values()} == {0, 1}
+    for s, r in ms["starts"].items():
+        assert r["final"] == pytest.approx(serial["multistart"]["starts"][s]["final"], rel=1e-10)
+    assert parallel["final"] == ms["starts"][ms["best"]]["final"]
+    for name in ("summary.json", "cases.sql", "driver_cases.sql", "report.html"):
+        assert (tmp_path / "parallel" / name).is_file()
