@@ -15,7 +15,7 @@ import openmdao.api as om
 
 from t2t_mdao.mission.builders import mission_builders, turbofan_builder
 from t2t_mdao.mission.domain import check_phase
-from t2t_mdao.mission.solvers import ErrorBackoffLS, FullStep, PhaseNewton
+from t2t_mdao.mission.solvers import ErrorBackoffLS, FullStep, PhaseNewton, ResolvedNewton
 
 #: Every coupling between the ODE's subsystems, read top to bottom: ``(source, target, what
 #: flows)``, both promoted names of the ODE. Where the two names are the same, promotion makes
@@ -151,19 +151,26 @@ class T2TMissionODE(om.Group):
             # hard loops need many more iterations: the integrated case's seg11 at the
             # fuel optimum took 38 phase iterations instead of 7 (the cold solve 188 s
             # instead of 144 s)
-            newton = om.NewtonSolver(solve_subsystems=True, max_sub_solves=100, maxiter=30,
-                                     atol=1e-7, rtol=1e-10, iprint=-1,
-                                     err_on_non_converge=True)
+            engineering = thermal.physics == "engineering"
+            newton = (ResolvedNewton if engineering else om.NewtonSolver)(
+                solve_subsystems=True, max_sub_solves=100, maxiter=30, atol=1e-7, rtol=1e-10,
+                iprint=-1, err_on_non_converge=True)
             # full (bounded) steps: with the engine's own solver re-converged inside
             # every iteration, a backtracking line search would judge the step on the
             # engine's unconverged residuals and halve every step; the iteration
             # evaluates the model after the step, the step itself need not
             newton.linesearch = FullStep(bound_enforcement="vector")
-            if thermal.physics == "engineering":
+            if engineering:
                 # a fan balance's iterate below its solution can choke an exchanger's flow
-                # (ChokedFlowError): back off from such a step instead of failing
+                # (ChokedFlowError): back off from such a step instead of failing. The step
+                # is judged re-solved: the choke may show only once the exchanger's flow and
+                # friction are recomputed, not at their linear extrapolation (a seeded
+                # phase's first step, linearized at the previous end's ram pressure, which is
+                # computed downstream of the fan balances, drops them to the ram pressure of
+                # a climb's upper nodes: tests/mission/test_phase_seeding.py)
                 newton.linesearch = ErrorBackoffLS(maxiter=12, retry_on_analysis_error=True,
-                                                   bound_enforcement="vector", iprint=-1)
+                                                   bound_enforcement="vector", iprint=-1,
+                                                   subsolve_trial=True)
             self.nonlinear_solver = newton
             self.linear_solver = om.DirectSolver()
         # the couplings between the subsystems, all in one table (same names: by promotion)

@@ -17,6 +17,13 @@ arithmetic allows:
   not evaluate at all: the Newton iteration re-solves the explicit components and evaluates
   the residuals right after it. (``om.BoundsEnforceLS`` evaluates the model before and after
   every step for its printout: two of the four ODE evaluations of every inner iteration.)
+* :class:`ResolvedNewton`, the ODE's own Newton with the engineering physics, has its
+  :class:`ErrorBackoffLS` judge each step with the subsystems re-solved
+  (``subsolve_trial``), where the iteration continues, and does not repeat that re-solve:
+  a step whose re-solve has no answer (an exchanger that chokes once its flow is
+  recomputed, not at the step's linear extrapolation) is backed off instead of failing the
+  ODE's solve (and with it the phase's), the same iterates otherwise, one ODE evaluation
+  fewer per iteration.
 * :class:`PhaseNewton` does not evaluate the model again at the point its line search has
   just evaluated (``om.NewtonSolver`` evaluates after every iteration, sub-solve or not):
   the same iterates, one phase evaluation fewer per iteration without sub-solves (8
@@ -69,7 +76,16 @@ class ErrorBackoffLS(ArmijoGoldsteinLS):
     A step is accepted when the residual norm it gives is finite and below
     ``growth`` times the norm before it; an evaluation that raises ``om.AnalysisError``
     or gives a non-finite norm halves the step (``rho``), up to ``maxiter`` times. Options
-    as ``ArmijoGoldsteinLS``, plus ``growth``.
+    as ``ArmijoGoldsteinLS``, plus ``growth`` and ``subsolve_trial``.
+
+    With ``subsolve_trial`` and a Newton iteration that re-solves its subsystems after the
+    step (``solve_subsystems``), the full step is judged where that iteration continues:
+    the subsystems re-solved at it, then the residuals evaluated (``ArmijoGoldsteinLS``
+    evaluates the full step as the step leaves the explicit outputs, linearly extrapolated,
+    and re-solves only its back-offs). An evaluation that fails in that re-solve (an
+    exchanger that chokes once its inputs are recomputed) then backs the step off like any
+    other. Use it with :class:`ResolvedNewton`, which does not repeat that re-solve and
+    evaluation.
     """
 
     SOLVER = "LS: backoff"
@@ -79,12 +95,18 @@ class ErrorBackoffLS(ArmijoGoldsteinLS):
         self.options.declare("growth", default=1.0e3, lower=1.0,
                              desc="largest accepted ratio of the residual norm after a step to "
                                   "the norm before it")
+        self.options.declare("subsolve_trial", default=False, types=bool,
+                             desc="with a Newton that re-solves its subsystems after the step, "
+                                  "evaluate the full step with the subsystems re-solved too")
 
     #: a :class:`SolveLog` counting the back-offs, or None
     log = None
     #: True while the system's residuals are those of its present outputs: the search's last
     #: evaluation succeeded and the outputs have not moved since (read by PhaseNewton)
     evaluated = False
+    #: True while, in addition, that evaluation followed a re-solve of the subsystems at the
+    #: present outputs (read by ResolvedNewton)
+    resolved = False
 
     def _run_apply(self):
         self.evaluated = False
@@ -94,22 +116,46 @@ class ErrorBackoffLS(ArmijoGoldsteinLS):
     def _single_iteration(self):
         # a back-off: the outputs have just moved (its sub-solve, if any, may fail before
         # the evaluation)
-        self.evaluated = False
+        self.evaluated = self.resolved = False
         super()._single_iteration()
+        # ArmijoGoldsteinLS re-solves the subsystems of every back-off after the first
+        # evaluation (and catches a failure there itself)
+        self.resolved = (self.evaluated and self._do_subsolve and self._iter_count > 0
+                         and not self._analysis_error_raised)
+
+    def _trial(self):
+        """Evaluate the full step: the residuals, after the subsystems' re-solve with
+        ``subsolve_trial`` (the re-solve is the Newton iteration's own)."""
+        if not (self.options["subsolve_trial"] and self._do_subsolve):
+            self._run_apply()
+            return
+        self._solver_info.append_solver()
+        try:
+            self._gs_iter()
+            self._run_apply()
+        finally:
+            self._solver_info.pop()
+        self.resolved = True
 
     def _iter_initialize(self):
         # ArmijoGoldsteinLS._iter_initialize without its first evaluation: the Newton
         # iteration calling this has just evaluated the residuals at the current point
         system = self._system()
         self.alpha = alpha = self.options["alpha"]
+        self.evaluated = self.resolved = False
         phi0 = self._iter_get_norm()
         self._phi0 = phi0 if phi0 != 0.0 else 1.0
         self._dir_derivative = -self._phi0
         system._outputs.add_scal_vec(alpha, system._doutputs)
         self._enforce_bounds(step=system._doutputs, alpha=alpha)
+        if self.options["subsolve_trial"] and self._do_subsolve:
+            # the full step counts as the search's first evaluation: a back-off follows at
+            # once, re-solved, instead of ArmijoGoldsteinLS's plain re-evaluation of the same
+            # step (the partly re-solved outputs of a failed trial are not the step's)
+            self._iter_count = 1
         try:
             cache = self._solver_info.save_cache()
-            self._run_apply()
+            self._trial()
             return self._line_search_objective()
         except om.AnalysisError:
             self._solver_info.restore_cache(cache)
@@ -138,6 +184,52 @@ class FullStep(om.BoundsEnforceLS):
         system._outputs += system._doutputs
         if system._has_bounds:
             self._enforce_bounds(step=system._doutputs, alpha=1.0)
+
+
+class ResolvedNewton(om.NewtonSolver):
+    """``om.NewtonSolver`` for a line search that judges its steps with the subsystems
+    re-solved (:class:`ErrorBackoffLS` with ``subsolve_trial``): where its accepted step was
+    so evaluated, the iteration's own re-solve and evaluation after the step would repeat it
+    exactly (the same outputs, the same inputs) and are skipped. The same iterates as
+    ``om.NewtonSolver`` with the line search's plain trial, one model evaluation fewer per
+    iteration, as long as the full step has an answer; where its re-solve fails, the step is
+    backed off instead of failing the solve (the engineering physics' ODE: a fan balance
+    stepped below its solution chokes an exchanger only once the exchanger's inputs are
+    re-solved)."""
+
+    #: within an iteration's step (its line search and the re-solve after it)
+    _in_step = False
+    #: the present iteration's line search re-solved and evaluated the accepted step
+    _step_resolved = False
+
+    def _resolved(self):
+        ls = self.linesearch
+        return isinstance(ls, ErrorBackoffLS) and ls.resolved
+
+    def _single_iteration(self):
+        if isinstance(self.linesearch, ErrorBackoffLS):
+            self.linesearch.resolved = False
+        self._in_step = True
+        try:
+            super()._single_iteration()
+        finally:
+            self._in_step = False
+        self._step_resolved = self._resolved()
+
+    def _gs_iter(self):
+        if self._in_step and self._resolved():
+            return
+        super()._gs_iter()
+
+    def _run_apply(self):
+        if self._step_resolved:
+            self._step_resolved = False
+            return
+        super()._run_apply()
+
+    def _iter_initialize(self):
+        self._step_resolved = self._in_step = False
+        return super()._iter_initialize()
 
 
 class SolveLog:

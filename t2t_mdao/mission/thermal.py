@@ -256,7 +256,9 @@ class ThermalSystem(SubsystemBuilder):
         cooling flow of the default's size at the default's pressure) at the phase's first
         evaluation, where there is no iterate to back off to; its fan balances start
         :data:`FAN_SEED_MARGIN` above the previous end (a start below the solution can
-        choke, one above converges down)."""
+        choke, one above converges down; where the first step undershoots into a choke, as
+        it does at a climb's upper nodes, the ODE's line search backs it off:
+        :class:`~t2t_mdao.mission.solvers.ResolvedNewton`)."""
         if self.physics != "engineering":
             return None
         return {f"hx{i}_fan.P_hx": FAN_SEED_MARGIN for i in HX_IDS
