@@ -44,17 +44,17 @@ from t2t_mdao.config.doe_case import DOE_SCHEMA, FACTOR_SCHEMA
 from t2t_mdao.config.mission_case import MISSION_SCHEMA, load_mission_case, read_case_file
 from t2t_mdao.config.reference import schema_fields
 from t2t_mdao.errors import UserInputError
-from t2t_mdao.mission.problem import build_mission_problem, hx_inputs, initialize_mission
+from t2t_mdao.mission.problem import build_mission_problem, hx_inputs
 from t2t_mdao.mission.thermal import HX_IDS, ThermalSystem
 from t2t_mdao.output import RunFolder, ScratchFile, atomic_write_json
 from t2t_mdao.post.doe_report import write_doe_report
 from t2t_mdao.post.reports import key_units
 from t2t_mdao.studies.parallel import gather, mpi_world, staging
 from t2t_mdao.studies.run import (
-    FloatingPointCounter,
     StepTimer,
     mission_summary,
     run_case,
+    solve_mission,
     solver_summary,
 )
 
@@ -713,14 +713,7 @@ def fly_summary_only(case, out, name):
     prob = build_mission_problem(case, name=name)
     with folder:
         atomic_write_json(folder.path / "case.json", case_dict)
-        prob.setup()
-        prob.final_setup()
-        timer.lap("setup")
-        with FloatingPointCounter() as fp:
-            initialize_mission(prob, case)
-            timer.lap("seeding")
-            prob.run_model()
-        timer.lap("solve")
+        fp = solve_mission(prob, case, timer)
         summary = mission_summary(prob, case, timer.total())
         summary["solver"] = solver_summary(prob, fp.count)
         prob.cleanup()

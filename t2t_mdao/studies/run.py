@@ -176,18 +176,7 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     prob.solve_log.verbose = verbose
     with folder, ScratchFile(folder.path / "cases.sql") as scratch:
         add_problem_recorder(prob, scratch.path)
-        prob.setup()
-        prob.final_setup()
-        timer.lap("setup")
-        with FloatingPointCounter() as fp:
-            initialize_mission(prob, case)
-            timer.lap("seeding")
-            if verbose:
-                print(f"{case.name}: {len(case.segments)} phases set up in "
-                      f"{timer['setup']:.1f} s, seeded in {timer['seeding']:.1f} s; solving",
-                      flush=True)
-            prob.run_model()
-        timer.lap("solve")
+        fp = solve_mission(prob, case, timer, verbose=verbose)
         summary = finish_run(prob, case, folder.path, timer.total())
         timer.lap("reports")
         scratch.finish()
@@ -196,6 +185,25 @@ def run_case(case, out=None, engine_builder=None, verbose=False):
     if verbose:
         print(timer.line(), flush=True)
     return summary
+
+
+def solve_mission(prob, case, timer, verbose=False):
+    """Set up, seed and solve a mission problem, charging ``timer`` (a :class:`StepTimer`)
+    the ``setup``, ``seeding`` and ``solve`` steps; returns the :class:`FloatingPointCounter`
+    of the seeding and the solve."""
+    prob.setup()
+    prob.final_setup()
+    timer.lap("setup")
+    with FloatingPointCounter() as fp:
+        initialize_mission(prob, case)
+        timer.lap("seeding")
+        if verbose:
+            print(f"{case.name}: {len(case.segments)} phases set up in "
+                  f"{timer['setup']:.1f} s, seeded in {timer['seeding']:.1f} s; solving",
+                  flush=True)
+        prob.run_model()
+    timer.lap("solve")
+    return fp
 
 
 def solver_summary(prob, floating_point_warnings):
