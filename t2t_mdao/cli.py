@@ -193,7 +193,7 @@ def build_parser():
                                    "factorial, Latin hypercube or a CSV of points), each a "
                                    "whole mission, and write doe.csv, doe.sql, doe.json, plots, "
                                    "a surrogate's hold-out check and report.html (docs/doe.md). "
-                                   "Under `OPENMDAO_USE_MPI=0 mpiexec -n N` the points are "
+                                   "Under `mpiexec -n N` the points are "
                                    "shared by the N ranks.")
     p.add_argument("case", help="mission case file with a [doe] section, e.g. "
                                 "cases/doe_mission.toml")
