@@ -94,3 +94,18 @@ def mpi_launcher():
     if None in found:
         pytest.skip('needs mpiexec and the t2t console script: pip install -e ".[mpi]"')
     return tuple(found)
+
+
+def assert_user_error(rc, err, *fragments, out_dir=None):
+    """A user error as every command gives one: exit status 2, one line on stderr with each
+    of ``fragments``, no traceback, and (with ``out_dir``) nothing written there; returns the
+    line."""
+    assert rc == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    for frag in fragments:
+        assert frag in lines[0], lines[0]
+    if out_dir is not None:
+        assert not out_dir.exists(), "a user error must not write anything"
+    return lines[0]

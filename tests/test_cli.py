@@ -10,22 +10,13 @@ import pytest
 from t2t_mdao.cli import main
 from t2t_mdao.config.data import data_path
 
+from helpers import assert_user_error
+
 
 def _run(args, capsys):
     rc = main(args)
     out, err = capsys.readouterr()
     return rc, out, err
-
-
-def _assert_user_error(rc, err, *fragments, out_dir=None):
-    assert rc == 2
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert "Traceback" not in err
-    for frag in fragments:
-        assert frag in lines[0], lines[0]
-    if out_dir is not None:
-        assert not out_dir.exists(), "a user error must not write anything"
 
 
 def _case_with(tmp_path, design_rows=None, bounds_rows=None, extra=""):
@@ -71,14 +62,14 @@ def test_size_hx_both_fin_efficiencies(tmp_path, capsys):
 def test_unknown_hx_id(tmp_path, capsys):
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--hx", "9", "--out", str(out)], capsys)
-    _assert_user_error(rc, err, "--hx '9'", "allowed: 1, 2, 3, 4, 5, 6 or all", out_dir=out)
+    assert_user_error(rc, err, "--hx '9'", "allowed: 1, 2, 3, 4, 5, 6 or all", out_dir=out)
 
 
 def test_impossible_duty(tmp_path, capsys):
     case = _case_with(tmp_path, {5: "5,PAO-Air HX,FTMS,air,254.04,2.6185,pao,294.78,0.7257,90000"})
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--hx", "5", "--case", str(case), "--out", str(out)], capsys)
-    _assert_user_error(rc, err, "hx 5", "Q_design_W = 90000", "impossible duty",
+    assert_user_error(rc, err, "hx 5", "Q_design_W = 90000", "impossible duty",
                        "allowed 0 < Q_design_W <", out_dir=out)
 
 
@@ -88,7 +79,7 @@ def test_non_positive_flow(tmp_path, capsys):
     )
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--case", str(case), "--out", str(out)], capsys)
-    _assert_user_error(rc, err, "hx 2", "mdot_cold_kg_s = -4.1228", "allowed mdot_cold_kg_s > 0",
+    assert_user_error(rc, err, "hx 2", "mdot_cold_kg_s = -4.1228", "allowed mdot_cold_kg_s > 0",
                        out_dir=out)
 
 
@@ -96,7 +87,7 @@ def test_geometry_outside_bounds(tmp_path, capsys):
     case = _case_with(tmp_path, bounds_rows={1: "s,mm,0.83,2.08,3.0,0.83,2.08,0.83,1.0"})
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--case", str(case), "--out", str(out)], capsys)
-    _assert_user_error(
+    assert_user_error(
         rc, err, "variable s", "local_start = 3", "allowed 0.83 <= local_start <= 2.08", out_dir=out
     )
 
@@ -105,7 +96,7 @@ def test_temperature_outside_property_range(tmp_path, capsys):
     case = _case_with(tmp_path, {4: "4,PAO-Fuel HX,FTMS,pao,187.57,3.63,jp8,294.79,13.99,50000"})
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--case", str(case), "--out", str(out)], capsys)
-    _assert_user_error(rc, err, "hx 4", "T_cold_K = 187.57", "allowed 220 <= T_cold_K <= 420",
+    assert_user_error(rc, err, "hx 4", "T_cold_K = 187.57", "allowed 220 <= T_cold_K <= 420",
                        out_dir=out)
 
 
@@ -135,13 +126,13 @@ def test_malformed_case_file(tmp_path, capsys, text, fragments):
     case.write_text(text)
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--case", str(case), "--out", str(out)], capsys)
-    _assert_user_error(rc, err, *fragments, out_dir=out)
+    assert_user_error(rc, err, *fragments, out_dir=out)
 
 
 def test_missing_case_file(tmp_path, capsys):
     out = tmp_path / "o"
     rc, _, err = _run(["size-hx", "--case", str(tmp_path / "none.toml"), "--out", str(out)], capsys)
-    _assert_user_error(rc, err, "does not exist", out_dir=out)
+    assert_user_error(rc, err, "does not exist", out_dir=out)
 
 
 def test_bad_choice_is_one_line(capsys):

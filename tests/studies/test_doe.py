@@ -32,7 +32,7 @@ from t2t_mdao.studies.doe import (
 from t2t_mdao.studies.parallel import mpi_world
 from t2t_mdao.studies.run import run_case
 
-from helpers import mpi_launcher
+from helpers import assert_user_error, mpi_launcher
 
 CASE = cases_dir() / "doe_mission.toml"
 FACTORS = ("vehicle.m_empty_payload_kg", "engine.parameters.T4_max")
@@ -42,16 +42,6 @@ RESPONSES = ("fuel_total_kg", "thrust_shortfall_max_N", "exergy_destroyed_GJ.tot
 def _rows(path):
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
-
-
-def _user_error(rc, err, *fragments):
-    assert rc == 2
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert "Traceback" not in err
-    for frag in fragments:
-        assert frag in lines[0], lines[0]
-    return lines[0]
 
 
 @pytest.fixture(scope="module")
@@ -231,7 +221,7 @@ def test_bad_factor_is_one_line(tmp_path, capsys, factor, fragments):
     out = tmp_path / "o"
     rc = main(["doe", str(case), "--out", str(out)])
     out_s, err = capsys.readouterr()
-    _user_error(rc, err, "t2t doe: error:", str(case), *fragments)
+    assert_user_error(rc, err, "t2t doe: error:", str(case), *fragments)
     assert out_s == ""
     assert not out.exists() and not list(tmp_path.glob(".o.*"))
 
@@ -240,31 +230,31 @@ def test_bad_response_and_design_are_one_line(tmp_path, capsys):
     factor = ['[doe.factors]', '"vehicle.CL_max" = { lower = 1.0, upper = 1.2 }']
     case = _doe_case(tmp_path, ['responses = ["fuel_totl_kg"]'] + factor)
     rc = main(["doe", str(case), "--out", str(tmp_path / "o")])
-    _user_error(rc, capsys.readouterr()[1], "doe.responses[0] = 'fuel_totl_kg'",
+    assert_user_error(rc, capsys.readouterr()[1], "doe.responses[0] = 'fuel_totl_kg'",
                 "closest: fuel_total_kg")
     case = _doe_case(tmp_path, ["levels = 20", "max_points = 100", "[doe.factors]",
                                 '"vehicle.CL_max" = { lower = 1.0, upper = 1.2 }',
                                 '"vehicle.S_ref_m2" = { lower = 400.0, upper = 500.0 }'])
     rc = main(["doe", str(case), "--out", str(tmp_path / "o")])
-    _user_error(rc, capsys.readouterr()[1], "has 400 points, more than doe.max_points = 100")
+    assert_user_error(rc, capsys.readouterr()[1], "has 400 points, more than doe.max_points = 100")
     # a point that is no valid case: idle HPC pressure ratio above the design's
     case = _doe_case(tmp_path, ['[doe.factors]',
                                 '"engine.parameters.OPR" = { lower = 5.0, upper = 30.0 }'],
                      extra="[engine.parameters]\nhpc_PR_idle = 4.5")
     rc = main(["doe", str(case), "--out", str(tmp_path / "o")])
-    _user_error(rc, capsys.readouterr()[1], "doe point 1 (engine.parameters.OPR = 5)",
+    assert_user_error(rc, capsys.readouterr()[1], "doe point 1 (engine.parameters.OPR = 5)",
                 "hpc_PR_idle")
     points = tmp_path / "points.csv"
     points.write_text("vehicle.CL_max\n1.1\n4.0\n")
     case = _doe_case(tmp_path, ['generator = "csv"', 'points = "points.csv"', "[doe.factors]",
                                 '"vehicle.CL_max" = {}'])
     rc = main(["doe", str(case), "--out", str(tmp_path / "o")])
-    _user_error(rc, capsys.readouterr()[1], f"{points}: row 2 vehicle.CL_max = 4.0 is out of "
+    assert_user_error(rc, capsys.readouterr()[1], f"{points}: row 2 vehicle.CL_max = 4.0 is out of "
                                            "range; allowed 0.2 <= CL_max <= 3")
     assert not (tmp_path / "o").exists()
     # a case without [doe]
     rc = main(["doe", str(cases_dir() / "mission.toml"), "--out", str(tmp_path / "o")])
-    _user_error(rc, capsys.readouterr()[1], "has no [doe] section")
+    assert_user_error(rc, capsys.readouterr()[1], "has no [doe] section")
 
 
 # ------------------------------------------------------------------------------------------
