@@ -51,7 +51,8 @@ MPI_SIZE_VARIABLES = ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MV2_COMM_WORLD_SIZE")
 # OpenMDAO problems; OpenMDAO's own MPI mode (it needs petsc4py, which the registry lacks)
 # must stay off, and it is decided when openmdao is first imported: so here, unless the user
 # set it.
-if any(int(os.environ.get(name, "1") or "1") > 1 for name in MPI_SIZE_VARIABLES):
+if any(os.environ.get(name, "").isdigit() and int(os.environ[name]) > 1
+       for name in MPI_SIZE_VARIABLES):
     os.environ.setdefault("OPENMDAO_USE_MPI", "0")
 
 import openmdao.api  # noqa: E402,F401  (sets OpenMDAO's own warning filters first)

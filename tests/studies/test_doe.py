@@ -13,11 +13,13 @@ import json
 import math
 import os
 import subprocess
+import sys
 
 import numpy as np
 import openmdao.api as om
 import pytest
 
+from t2t_mdao import MPI_SIZE_VARIABLES
 from t2t_mdao.cli import main
 from t2t_mdao.config.data import cases_dir, read_hx_sizes
 from t2t_mdao.config.mission_case import read_case_file
@@ -364,3 +366,21 @@ def test_parallel_doe_equals_serial(serial, tmp_path):
         for name in RESPONSES:
             assert float(p[name]) == pytest.approx(float(s[name]), rel=1e-10, abs=0.0), name
     assert om.CaseReader(str(out / "doe.sql")).get_cases("driver")[3].success
+
+
+@pytest.mark.parametrize("size, expected", [("2", "0"), ("1", "unset"), ("abc", "unset")])
+def test_under_a_launcher_openmdao_stays_out_of_mpi(size, expected):
+    # importing t2t_mdao where a launcher says there are several ranks keeps OpenMDAO's own
+    # MPI off (every rank flies serial problems); one rank or a malformed count leaves it be
+    code = ("import os, t2t_mdao; from openmdao.utils.mpi import MPI; "
+            "print(os.environ.get('OPENMDAO_USE_MPI', 'unset'), MPI is None)")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OPENMDAO_USE_MPI",) + MPI_SIZE_VARIABLES}
+    env["PMI_SIZE"] = size
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    flag, no_mpi = proc.stdout.split()
+    assert flag == expected
+    if expected == "0":
+        assert no_mpi == "True"
