@@ -21,6 +21,7 @@ import numpy as np
 
 from t2t_mdao.config.data import CONDITION_COLUMNS
 from t2t_mdao.errors import UserInputError
+from t2t_mdao.mission.thermal import PUMPING
 from t2t_mdao.output import atomic_write_text
 from t2t_mdao.post.reports import load_final_case, phase_names
 
@@ -28,10 +29,11 @@ from t2t_mdao.post.reports import load_final_case, phase_names
 #: series' maximum over the mission; (timeseries name, ODE output) of the series.
 SELECTIONS = {"fan_pr_max": ("hx{id}_fan_pr", "hx{id}_fan_pr"),
               "duty_max": ("hx{id}_Q", "hx{id}.Q")}
-#: Sides whose stream is dumped overboard, by exchanger: they must leave at the ambient
-#: pressure (the cooling air of HX 1, 2, 3 and 5).
-OVERBOARD = {"1": (True, False), "2": (True, False), "3": (True, False),
-             "4": (False, False), "5": (True, False), "6": (False, False)}
+#: Sides whose stream is dumped overboard, by exchanger (the mission's
+#: :data:`~t2t_mdao.mission.thermal.PUMPING`): they must leave at the ambient pressure (the
+#: cooling air of HX 1, 2, 3 and 5).
+OVERBOARD = {hx_id: tuple(mode == "overboard" for mode in modes)
+             for hx_id, modes in PUMPING.items()}
 
 
 def _ode_node(case, phase, series, value):
