@@ -10,7 +10,7 @@ from pathlib import Path
 
 from t2t_mdao.errors import UserInputError
 from t2t_mdao.output import RunFolder, atomic_write_json
-from t2t_mdao.post.reports import REPORT_CSS, nested_get
+from t2t_mdao.post.reports import REPORT_CSS, format_value, nested_get
 from t2t_mdao.post.results import load_run
 
 #: Mission rows of the comparison: (label, summary key path, format).
@@ -88,24 +88,15 @@ def compare_runs(run_dirs, out=None):
     return table
 
 
-def _fmt(val, fmt):
-    if val is None:
-        return "-"
-    try:
-        return fmt.format(val)
-    except (ValueError, TypeError):
-        return str(val)
-
-
 def _rows(table):
     """(section title, [(label, [formatted values])]) of a comparison."""
     fmts = {label: fmt for label, _, fmt in MISSION_ROWS}
-    sections = [("Mission", [(k, [_fmt(v, fmts[k]) for v in vals])
+    sections = [("Mission", [(k, [format_value(v, fmts[k]) for v in vals])
                              for k, vals in table["mission"].items()
                              if any(v is not None for v in vals)])]
     hx_fmts = {label: fmt for label, _, fmt in HX_ROWS}
     for i, rows in table["hx"].items():
-        sections.append((f"HX {i}", [(k, [_fmt(v, hx_fmts[k]) for v in vals])
+        sections.append((f"HX {i}", [(k, [format_value(v, hx_fmts[k]) for v in vals])
                                      for k, vals in rows.items()
                                      if any(v is not None for v in vals)]))
     return sections
@@ -143,7 +134,7 @@ def _cells(raw, fmt):
     """The cells of one row: the first run's value, then each other run's with its
     difference from the first (class ``diff`` where the shown values differ)."""
     ref = raw[0]
-    shown = [_fmt(v, fmt) for v in raw]
+    shown = [format_value(v, fmt) for v in raw]
     cells = [f"<td>{html.escape(shown[0])}</td>"]
     for v, text in zip(raw[1:], shown[1:]):
         if text == shown[0]:
@@ -151,7 +142,7 @@ def _cells(raw, fmt):
             continue
         delta = ""
         if _number(v) and _number(ref):
-            d = _fmt(v - ref, fmt.replace("{:", "{:+", 1))
+            d = format_value(v - ref, fmt.replace("{:", "{:+", 1))
             pct = f", {100.0 * (v - ref) / abs(ref):+.2f} %" if ref else ""
             delta = f"<span class='delta'>Δ {html.escape(d)}{pct}</span>"
         cells.append(f"<td class='diff'>{html.escape(text)}{delta}</td>")

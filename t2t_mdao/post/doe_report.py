@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from t2t_mdao.post.figures import pyplot
+from t2t_mdao.post.reports import REPORT_CSS
 
 #: The most variables (factors, then responses) the scatter matrix shows.
 MATRIX_MAX = 8
@@ -232,10 +233,8 @@ def write_doe_report(out_dir, record):
     head = (["point"] + [f["name"] for f in record["factors"]]
             + [r["name"] for r in record["responses"]] + ["status", "wall s", "rank", "message"])
     parts.append(_table(head, _point_rows(record), "Points"))
-    style = ("<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse;"
-             "margin:1em 0;font-size:12px}td,th{border:1px solid #999;padding:3px 6px}"
-             "caption{font-weight:bold;text-align:left}img{max-width:100%;display:block;"
-             "margin:1em 0}</style>")
+    # the run reports' style (t2t_mdao/post/reports.py), plus the DOE's bare plots
+    style = f"<style>{REPORT_CSS}img{{max-width:100%;display:block;margin:1em 0}}</style>"
     (out_dir / "report.html").write_text(
         f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>DOE "
         f"{html.escape(record['case'])}</title>{style}</head><body>{''.join(parts)}"

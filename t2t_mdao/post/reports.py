@@ -413,7 +413,8 @@ def nested_get(d, path):
     return d
 
 
-def _fmt(val, fmt="{:.6g}"):
+def format_value(val, fmt="{:.6g}"):
+    """A table cell's text: a number by ``fmt``, ``-`` for None, a list joined, else text."""
     if val is None:
         return "-"
     if isinstance(val, bool) or not isinstance(val, (int, float)):
@@ -591,10 +592,12 @@ def _limits_html(rows):
     body = []
     for r in rows:
         fmt = LIMIT_FORMATS.get(r.units, "{:.4g}")
-        lim = "-" if r.limit is None else f"{'≤' if r.kind == 'max' else '≥'} {_fmt(r.limit, fmt)}"
-        body.append(([(_e(r.label), "t"), (_e(r.units), "t"), (_e(_fmt(r.value, fmt)), None),
-                      (_e(lim), None), (_e(_fmt(r.margin, fmt)), None),
-                      (_e(_fmt(r.margin_percent, "{:.1f}")), None),
+        sign = "≤" if r.kind == "max" else "≥"
+        lim = "-" if r.limit is None else f"{sign} {format_value(r.limit, fmt)}"
+        body.append(([(_e(r.label), "t"), (_e(r.units), "t"),
+                      (_e(format_value(r.value, fmt)), None),
+                      (_e(lim), None), (_e(format_value(r.margin, fmt)), None),
+                      (_e(format_value(r.margin_percent, "{:.1f}")), None),
                       (_e(_where_text(r.phase, r.time)), "t")], r.status))
     note = (f"<p class='note'>Green: within the limit; amber: a margin below "
             f"{100 * TIGHT_MARGIN:.0f} % of the limit; red: exceeded. Quantities without a limit "
@@ -616,8 +619,8 @@ def _hx_html(summary):
         cells = [(_e(i), "t"), (_e(r.get("name", "")), "t")]
         for _, _, key, scale, fmt in cols:
             v = r.get(key)
-            cells.append((_e(_fmt(None if v is None else v * scale, fmt)), None))
-        cells.append((_e(_fmt(r.get("outside_correlation_range")) or "-"), "t"))
+            cells.append((_e(format_value(None if v is None else v * scale, fmt)), None))
+        cells.append((_e(format_value(r.get("outside_correlation_range")) or "-"), "t"))
         body.append((cells, None))
     if "hx_mass_total_kg" in summary and cols and cols[0][2] == "mass_kg":
         body.append(([("all", "t"), ("", "t"), (f"<b>{summary['hx_mass_total_kg']:.2f}</b>", None)]
@@ -632,15 +635,15 @@ def _hx_html(summary):
 def _exergy_html(summary, plots):
     x = summary.get("exergy_destroyed_GJ", {})
     share = summary.get("exergy_share_of_total", {})
-    body = [([(_e(k), "t"), (_e(_fmt(v, "{:.2f}")), None),
-              (_e(_fmt(None if share.get(k) is None else 100 * share[k], "{:.1f}")), None)],
+    body = [([(_e(k), "t"), (_e(format_value(v, "{:.2f}")), None),
+              (_e(format_value(None if share.get(k) is None else 100 * share[k], "{:.1f}")), None)],
              None) for k, v in x.items() if k != "total"]
     if "total" in x:
         body.append(([("<b>total</b>", "t"), (f"<b>{x['total']:.2f}</b>", None), ("100", None)],
                      None))
     fuel_in = nested_get(summary, ("exergy_GJ", "fuel_in"))
     if fuel_in is not None:
-        body.append(([(_e("fuel exergy in"), "t"), (_e(_fmt(fuel_in, "{:.2f}")), None),
+        body.append(([(_e("fuel exergy in"), "t"), (_e(format_value(fuel_in, "{:.2f}")), None),
                       ("", None)], None))
     table = _table(body, [[("subsystem", "t", 1), ("destroyed", None, 1), ("share", None, 1)],
                           [("", "t", 1), ("GJ", None, 1), ("% of total", None, 1)]],
@@ -667,7 +670,7 @@ def _cards(summary):
              ("HX mass", summary.get("hx_mass_total_kg"), "kg"),
              ("exergy destroyed", nested_get(summary, ("exergy_destroyed_GJ", "total")), "GJ")]
     return "<div class='cards'>" + "".join(
-        f"<div class='card'><div class='v'>{_e(_fmt(v, '{:,.1f}'))} {_e(u)}</div>"
+        f"<div class='card'><div class='v'>{_e(format_value(v, '{:,.1f}'))} {_e(u)}</div>"
         f"<div class='l'>{_e(label)}</div></div>" for label, v, u in cards if v is not None
     ) + "</div>"
 
@@ -696,7 +699,7 @@ def _details_html(summary):
     head = [[("key", "t", 1), ("value", None, 1), ("units", "t", 1)]]
 
     def rows(items, table_units=""):
-        return [([(_e(k), "t"), (_e(_fmt(v)), None),
+        return [([(_e(k), "t"), (_e(format_value(v)), None),
                   (_e(shown_units(k) or table_units), "t")], None) for k, v in items]
 
     if scalars:
@@ -712,8 +715,8 @@ def _details_html(summary):
         for k, v in val.items():
             if isinstance(v, list) and v and all(isinstance(e, dict) for e in v):
                 cols = list(dict.fromkeys(c for e in v for c in e))
-                body = [([(_e(_fmt(e.get(c))), "t" if c == cols[0] else None) for c in cols],
-                         None) for e in v]
+                body = [([(_e(format_value(e.get(c))), "t" if c == cols[0] else None)
+                          for c in cols], None) for e in v]
                 sub = _table(body, [[(c, None, 1) for c in cols],
                                     [(shown_units(c), None, 1) for c in cols]])
                 out.append(f"<details><summary>{_e(key)}: {_e(k)} ({len(v)})</summary>"
@@ -764,7 +767,7 @@ def optimization_section(optimization, start_design=None, convergence_png="conve
             ("optimizer", opt.get("optimizer"), ""),
             ("wall time", None if opt.get("wall_s") is None else round(opt["wall_s"], 1), "s")]
     status = "ok" if opt.get("success") else "bad" if "success" in opt else None
-    body = [([(_e(k), "t"), (_e(_fmt(v)), None), (_e(u), "t")],
+    body = [([(_e(k), "t"), (_e(format_value(v)), None), (_e(u), "t")],
              status if k == "converged" else None) for k, v, u in rows if v is not None]
     result = _table(body, [[("", "t", 1), ("value", None, 1), ("units", "t", 1)]],
                     caption="Result")
@@ -786,9 +789,9 @@ def optimization_section(optimization, start_design=None, convergence_png="conve
                   min(abs(b - lim[0]), abs(b - lim[1])) <= AT_BOUND * (lim[1] - lim[0]))
             # rounded first: no "-0.0"
             change = round(100.0 * (b - a) / a, 1) + 0.0 if a and b is not None else None
-            cells += [(_e(_fmt(a, fmt)), None),
-                      (_e(_fmt(b, fmt)) + (" †" if at else ""), "tight" if at else None),
-                      (_e(_fmt(change, "{:+.1f}")), None)]
+            cells += [(_e(format_value(a, fmt)), None),
+                      (_e(format_value(b, fmt)) + (" †" if at else ""), "tight" if at else None),
+                      (_e(format_value(change, "{:+.1f}")), None)]
         body.append((cells, None))
     bound_text = ", ".join(f"{n} in [{lo:.4g}, {hi:.4g}] {u}" for n, u, (lo, hi) in
                            (("s", "mm", bounds.get("s_mm") or (None, None)),

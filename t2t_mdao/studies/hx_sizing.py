@@ -463,8 +463,9 @@ def size_hx(hx="all", method="both", fin_efficiency=None, case=None, out=None, s
 
     Returns
     -------
-    dict
-        The content of ``hx_sizing.json``: ``{id: {"name": ..., method: {...}}}``.
+    dict or None
+        The content of ``hx_sizing.json``: ``{id: {"name": ..., method: {...}}}`` (None on
+        the ranks other than 0 of ``mpiexec -n N t2t size-hx``, where rank 0 writes it).
     """
     points, bounds, settings = load_sizing_case(case)
     modes = FIN_EFFICIENCY_MODES + ("both",)
